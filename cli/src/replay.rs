@@ -1,18 +1,19 @@
-//! `wingdiv replay FILE.mcap [--csv FILE] [--out DIR]`: rebuild a study's tables, figures and
-//! report from its MCAP recording alone (wingdiv_viz::replay), and the attachment of the MCAP
-//! recorder to `wingdiv study`.
+//! `wingdiv replay FILE.mcap [--csv FILE] [--out DIR] [--rerun save FILE.rrd|spawn|connect URL]`:
+//! rebuild a study's tables, figures and report from its MCAP recording alone
+//! (wingdiv_viz::replay), re-stream it to rerun, and the report of the MCAP recorder of
+//! `wingdiv study`.
 //!
-//! Without `--csv` or `--out` the outputs go to `replay/` beside the recording; with `--csv`
-//! alone only that CSV table is written.
+//! Without `--csv`, `--out` or `--rerun` the outputs go to `replay/` beside the recording;
+//! with `--csv` or `--rerun` alone only that is done.
 //!
-//! Hook for re-streaming (`--rerun`): `Recording::replay(&mut observer)` sends the recorded
-//! events again, in recorded order, to any `Observer`; a rerun observer attaches there.
+//! Re-streaming: `Recording::replay(&mut observer)` sends the recorded events again, in
+//! recorded order, to the same rerun observer a study uses, so the replayed `.rrd` holds the
+//! study's entity tree (docs/rerun.md).
 
 use anyhow::{Result, anyhow};
-use std::path::{Path, PathBuf};
-use wingdiv_core::results::Fanout;
+use std::path::PathBuf;
 use wingdiv_viz::mcap_sink::McapOutcome;
-use wingdiv_viz::{McapObserver, Sinks, read_recording};
+use wingdiv_viz::{RerunObserver, RerunOptions, RerunTarget, Sinks, read_recording};
 
 /// Arguments of `wingdiv replay`.
 #[derive(clap::Args, Debug)]
@@ -26,6 +27,9 @@ pub struct ReplayArgs {
     /// --csv: `replay/` beside the recording).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Re-stream the recording to rerun: `save FILE.rrd`, `spawn` or `connect [URL]`.
+    #[arg(long, num_args = 1..=2, value_names = ["MODE", "TARGET"])]
+    pub rerun: Option<Vec<String>>,
 }
 
 /// Run the command.
@@ -50,14 +54,17 @@ pub fn run(a: &ReplayArgs) -> Result<()> {
         rec.write_csv_file(csv)?;
         eprintln!("wrote {}", csv.display());
     }
+    if let Some(words) = &a.rerun {
+        restream(&rec, words)?;
+    }
     let out = match (&a.out, &a.csv) {
         (Some(o), _) => Some(o.clone()),
-        (None, None) => Some(
+        (None, None) if a.rerun.is_none() => Some(
             a.file
                 .parent()
                 .map_or_else(|| PathBuf::from("replay"), |p| p.join("replay")),
         ),
-        (None, Some(_)) => None,
+        (None, _) => None,
     };
     if let Some(dir) = out {
         let mut sinks = Sinks::from_names(&rec.info.sinks);
@@ -70,16 +77,28 @@ pub fn run(a: &ReplayArgs) -> Result<()> {
     Ok(())
 }
 
-/// Attach the MCAP recorder (`dir/study.mcap`, zstd) when the study's sinks include `mcap`;
-/// returns the handle to its outcome.
-pub fn attach_mcap(sink_names: &[String], dir: &Path, sinks: &mut Fanout) -> Option<McapOutcome> {
-    if !sink_names.iter().any(|s| s == "mcap") {
-        return None;
+/// Send the recording's events to a rerun observer on `words` (`save FILE.rrd`, `spawn`,
+/// `connect [URL]`), as the study did.
+fn restream(rec: &wingdiv_viz::replay::Recording, words: &[String]) -> Result<()> {
+    let target = RerunTarget::parse(words).map_err(|e| anyhow!(e))?;
+    let with_modes = rec.results.iter().filter(|r| r.mode.is_some()).count();
+    if with_modes == 0 {
+        eprintln!("rerun: the recording holds no modes: only the plots are logged");
     }
-    let o = McapObserver::new(dir);
-    let outcome = o.outcome();
-    sinks.push(o);
-    Some(outcome)
+    let mut obs = RerunObserver::new(&target, RerunOptions::default())?;
+    let outcome = obs.outcome();
+    rec.replay(&mut obs);
+    drop(obs);
+    let errors = outcome.lock().map(|e| e.clone()).unwrap_or_default();
+    if let Some(first) = errors.first() {
+        return Err(anyhow!("rerun: {} log calls failed, first: {first}", errors.len()));
+    }
+    match &target {
+        RerunTarget::Save(p) => eprintln!("wrote {} ({with_modes} cases with modes)", p.display()),
+        RerunTarget::Spawn => eprintln!("streamed to a spawned viewer ({with_modes} cases with modes)"),
+        RerunTarget::Connect(u) => eprintln!("streamed to {u} ({with_modes} cases with modes)"),
+    }
+    Ok(())
 }
 
 /// Report what the MCAP recorder did (after the run).

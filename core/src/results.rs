@@ -81,6 +81,43 @@ pub struct DivergenceMode {
     /// Box corners (inboard LE, outboard LE, outboard TE, inboard TE; basic), box order.
     #[serde(default)]
     pub box_corners: Vec<[[f64; 3]; 4]>,
+    /// Lift of each box (model force unit, e.g. lbf) at the divergence dynamic pressure for
+    /// this normalised mode: `q_D · A · α` with `A` the aero model's force matrix per unit
+    /// dynamic pressure and `α` = [`Self::box_angles`], box order. Positive along the box
+    /// normal's upward (+z) side. Empty where unknown (older recordings).
+    #[serde(default)]
+    pub box_forces: Vec<f64>,
+    /// The lowest natural (vibration) modes of the case's structure, lowest first, when the
+    /// study asks for them (`[output] natural_modes = N`); cases sharing a structure carry
+    /// the same modes.
+    #[serde(default)]
+    pub natural_modes: Vec<NaturalMode>,
+    /// Whether the study asked to store the mode with its results (`[output] modes = true`).
+    /// Serialising a [`CaseResult`] (results.json) writes the mode only then; a mode computed
+    /// only for the recording sinks (`mcap`, `rerun`) serialises as `null`, so the tables stay
+    /// lean. Not serialised itself.
+    #[serde(skip)]
+    pub stored: bool,
+}
+
+/// One natural (vibration) mode of a structure.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NaturalMode {
+    /// Frequency (Hz).
+    pub frequency_hz: f64,
+    /// Eigenvalue ω² ((rad/s)²).
+    pub eigenvalue: f64,
+    /// Translations per grid in basic axes, in the order of [`DivergenceMode::grids`],
+    /// normalised to a largest translation of 1 (model length unit; the sign is arbitrary).
+    pub translations: Vec<[f64; 3]>,
+}
+
+/// Serialise a case's mode only where the study stores modes ([`DivergenceMode::stored`]).
+fn serialize_stored_mode<S: serde::Serializer>(m: &Option<DivergenceMode>, s: S) -> Result<S::Ok, S::Error> {
+    match m {
+        Some(m) if m.stored => s.serialize_some(m),
+        _ => s.serialize_none(),
+    }
 }
 
 /// One element's connectivity, for drawing.
@@ -139,7 +176,9 @@ pub struct CaseResult {
     pub ratio: Option<f64>,
     /// The lowest roots (at most the study's `roots` count), divergence roots first.
     pub roots: Vec<RootSummary>,
-    /// The divergence mode, when the study asks for modes and the case diverges.
+    /// The divergence mode, when the case diverges and the study asks for modes or records
+    /// the study (`mcap`, `rerun` sinks); serialised only where [`DivergenceMode::stored`].
+    #[serde(serialize_with = "serialize_stored_mode")]
     pub mode: Option<DivergenceMode>,
     /// Why the case failed, if it did.
     pub error: Option<String>,

@@ -15,8 +15,11 @@
 //! - the replay (`wingdiv_viz::replay`) rebuilds results.csv, results.json, report.md and the
 //!   figures byte for byte from the recording alone, and re-sends the run's events.
 //!
-//! Study: the built-in thesis study reduced to every 23rd case plus its θ = 0 references, with
-//! modes on (so the model and mode shape arrays are recorded).
+//! - without `modes = true` the recording still carries every mode (box forces, natural modes),
+//!   marked not stored, and results.json (direct and replayed) carries none.
+//!
+//! Study: the built-in thesis study (3 natural modes per structure) reduced to every 23rd case
+//! plus its θ = 0 references, with modes on (and off, for the lean check).
 //! Reference: the outputs written directly by the same run; tolerance: exact (bytes), since
 //! the recording stores every number in shortest round-trip form.
 
@@ -156,7 +159,10 @@ fn validator_rejects_bad_messages() {
     let good = serde_json::json!({
         "index": 3, "case": "c", "diverges": true, "q": 1.5, "q_psi": 1.5, "speed_fts": 10.0,
         "speed": 10.0, "roots": [{"q": 1.5, "kind": "divergence", "imag": 0.0}],
-        "mode": {"model": 0, "box_angles": [1.0], "translations": [[0.0, 0.0, 1.0]]}, "error": null
+        "mode": {"model": 0, "box_angles": [1.0], "translations": [[0.0, 0.0, 1.0]], "box_forces": [2.5],
+                 "stored": false, "natural_modes": [{"frequency_hz": 3.0, "eigenvalue": 355.3,
+                 "translations": [[0.0, 0.0, 1.0]]}]},
+        "error": null
     });
     assert_eq!(validate(result, &good), Vec::<String>::new());
     let mut bad = good.clone();
@@ -167,6 +173,12 @@ fn validator_rejects_bad_messages() {
     bad.as_object_mut().expect("object").remove("case");
     let e = validate(result, &bad);
     assert_eq!(e.len(), 5, "{e:#?}");
+    let mut bad = good.clone();
+    bad["mode"]["natural_modes"][0]["frequency_hz"] = serde_json::json!("fast");
+    assert_eq!(validate(result, &bad).len(), 1, "a natural mode is checked too");
+    let mut bad = good.clone();
+    bad["mode"].as_object_mut().expect("object").remove("box_forces");
+    assert_eq!(validate(result, &bad).len(), 1, "box forces are required");
 }
 
 /// Sets the cancellation flag once `after` cases finished.
@@ -262,9 +274,21 @@ impl Observer for Tally {
 
 #[test]
 fn replay_rebuilds_the_outputs_byte_for_byte() {
-    let dir = scratch("mcap-replay");
+    replay_check("mcap-replay", true);
+}
+
+/// Without `modes = true` the recording still carries the modes (the `mcap` sink computes
+/// them), results.json does not (`"mode": null`), and the replay gives the same lean file.
+#[test]
+fn replay_without_stored_modes_keeps_results_json_lean() {
+    replay_check("mcap-replay-lean", false);
+}
+
+fn replay_check(name: &str, modes: bool) {
+    let dir = scratch(name);
     let original = dir.join("run");
-    let study = small_study(&original);
+    let mut study = small_study(&original);
+    study.modes = modes;
     let outputs = OutputObserver::new(&original, Sinks::all());
     let written = outputs.outcome();
     let mut sinks = Fanout::new().with(outputs).with(McapObserver::new(&original));
@@ -276,6 +300,19 @@ fn replay_rebuilds_the_outputs_byte_for_byte() {
     };
     let rec = read_recording(&original.join(mcap_sink::MCAP_FILE)).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(rec.info, summary.info);
+    let with_mode: Vec<_> = rec.results.iter().filter_map(|r| r.mode.as_ref()).collect();
+    assert_eq!(with_mode.len(), summary.results.iter().filter(|r| r.diverges).count());
+    for m in &with_mode {
+        assert_eq!(m.stored, modes);
+        assert_eq!(m.box_forces.len(), m.box_angles.len());
+        assert_eq!(m.natural_modes.len(), study.natural_modes, "natural modes recorded");
+    }
+    let json = std::fs::read_to_string(original.join("results.json")).expect("results.json");
+    assert_eq!(
+        json.contains("\"box_forces\""),
+        modes,
+        "results.json carries modes only when stored"
+    );
     same_results(&rec.results, &summary.results);
     assert_eq!(rec.claims, summary.claims);
     let replayed = dir.join("replay");

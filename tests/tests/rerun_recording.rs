@@ -13,8 +13,11 @@
 //! - the skin meshes have as many vertices and triangles as the scene built from the case's
 //!   `DivergenceMode` (one row per case; quads split in two), the deformed and ghost meshes
 //!   agree, and vertex colours are given per vertex;
-//! - the lattice has one outline, bound vortex, control point and arrow per box;
-//! - the animation has `phase_steps` frames, each a full skin mesh, on the phase timeline only;
+//! - the lattice has one outline, bound vortex, control point, angle arrow and box-lift arrow
+//!   per box;
+//! - the animation has `phase_steps` frames, each a full skin mesh, on the phase timeline only,
+//!   and so has each of the 2 natural modes asked for (`/animation/natural_{k}`, with a static
+//!   transform setting it aside and its frequency as a static text);
 //! - the plots have one point per diverging case and one static series style per series;
 //! - no `log_time`/`log_tick` timeline is written (a reproducible recording), and a blueprint
 //!   store is present (the default layout).
@@ -41,6 +44,7 @@ speed_unit = "ft/s"
 dir = "out"
 sinks = ["rerun"]
 modes = true
+natural_modes = 2
 [aero_settings]
 thesis-lattice = { aligned_limit = true }
 [[cases]]
@@ -168,6 +172,11 @@ fn study_recording_reads_back_with_documented_entities_and_counts() {
         count(&format!("{base}/aero/box_angles"), "Arrows3D:origins"),
         cases * boxes
     );
+    assert_eq!(mode.box_forces.len(), boxes);
+    assert_eq!(
+        count(&format!("{base}/aero/box_lift"), "Arrows3D:vectors"),
+        cases * boxes
+    );
 
     // The animation: phase_steps frames on the phase timeline alone.
     let anim = get("/animation/skin");
@@ -180,6 +189,27 @@ fn study_recording_reads_back_with_documented_entities_and_counts() {
         anim.timelines.iter().map(String::as_str).collect::<Vec<_>>(),
         vec!["phase_deg"]
     );
+    assert_eq!(mode.natural_modes.len(), 2, "natural_modes = 2");
+    for k in 1..=2 {
+        let p = format!("/animation/natural_{k}/skin");
+        assert_eq!(get(&p).rows, steps, "{p}");
+        assert_eq!(
+            count(&p, "Mesh3D:vertex_positions"),
+            steps * shape.skin_positions.len(),
+            "{p}"
+        );
+        assert_eq!(
+            get(&p).timelines.iter().map(String::as_str).collect::<Vec<_>>(),
+            vec!["phase_deg"],
+            "{p}"
+        );
+        assert_eq!(get(&format!("/animation/natural_{k}")).static_rows, 1, "its placement");
+        assert_eq!(
+            get(&format!("/animation/natural_{k}/info")).static_rows,
+            1,
+            "its frequency"
+        );
+    }
 
     // Plots: one point per diverging case, one static style per series.
     let group = group_name(r0);

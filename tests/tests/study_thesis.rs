@@ -34,7 +34,12 @@ use wingdiv_elements as _;
 use wingdiv_plugins as _;
 
 fn summary(threads: usize) -> StudySummary {
-    let s = thesis().unwrap_or_else(|e| panic!("{e}"));
+    let mut s = thesis().unwrap_or_else(|e| panic!("{e}"));
+    // The pinned numbers need no modes: without the recording sinks the runner computes none
+    // (tests/tests/natural_modes_study.rs checks that modes change no number), which keeps
+    // this test fast.
+    s.info.sinks.retain(|k| k != "mcap" && k != "rerun");
+    s.natural_modes = 0;
     run(
         &s,
         &RunOptions {

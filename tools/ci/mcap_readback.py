@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Read a wingdiv study recording (study.mcap) with the real `mcap` Python client.
 
-Usage: mcap_readback.py FILE.mcap [--min-cases N]
+Usage: mcap_readback.py FILE.mcap [--min-cases N] [--expect-mode] [--expect-natural]
 Needs: pip install mcap   (in a virtualenv; .ci/run sets one up)
 
 Checks, exiting non-zero on the first failure:
@@ -11,7 +11,9 @@ Checks, exiting non-zero on the first failure:
 - every chunk index names a known compression (zstd or lz4), and there is at least one;
 - every channel is JSON with a jsonschema schema, and the expected topics are there;
 - iterating the messages gives the counts the statistics claim, every message parses as
-  JSON, and /case/result holds each case index once (at least --min-cases of them).
+  JSON, and /case/result holds each case index once (at least --min-cases of them);
+- every mode's arrays (translations, box angles, box forces, natural modes) match the
+  /model geometry it names; --expect-mode / --expect-natural: such modes are present.
 Prints the message counts per channel.
 """
 
@@ -33,6 +35,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("file")
     ap.add_argument("--min-cases", type=int, default=1)
+    ap.add_argument("--expect-mode", action="store_true", help="divergence modes with box forces present")
+    ap.add_argument("--expect-natural", action="store_true", help="natural modes present")
     a = ap.parse_args()
     try:
         f = open(a.file, "rb")
@@ -66,11 +70,32 @@ def main():
             fail(f"missing topics {missing}")
         counted = {t: 0 for t in topics}
         indices = []
+        nodes = {}  # model id -> (node count, box count)
+        n_modes = n_natural = n_forces = 0
         for _schema, channel, message in reader.iter_messages():
             counted[channel.topic] += 1
             body = json.loads(message.data)
+            if channel.topic == "/model":
+                nodes[body["model"]] = (len(body["node_ids"]), len(body["box_points"]))
             if channel.topic == "/case/result":
                 indices.append(body["index"])
+                mode = body.get("mode")
+                if mode is None:
+                    continue
+                n_modes += 1
+                if mode["model"] not in nodes:
+                    fail(f"case {body['index']}: mode on model {mode['model']}, not yet on /model")
+                n_nodes, n_boxes = nodes[mode["model"]]
+                if len(mode["translations"]) != n_nodes or len(mode["box_angles"]) != n_boxes:
+                    fail(f"case {body['index']}: mode arrays do not match model {mode['model']}")
+                if mode.get("box_forces"):
+                    n_forces += 1
+                    if len(mode["box_forces"]) != n_boxes:
+                        fail(f"case {body['index']}: {len(mode['box_forces'])} box forces, {n_boxes} boxes")
+                for nm in mode.get("natural_modes", []):
+                    n_natural += 1
+                    if len(nm["translations"]) != n_nodes or not nm["frequency_hz"] > 0:
+                        fail(f"case {body['index']}: a natural mode does not match model {mode['model']}")
         print(f"{a.file}: profile {header.profile}, library {header.library!r}")
         print(f"  chunks {stats.chunk_count} ({', '.join(compressions)}), messages {stats.message_count}, "
               f"time {stats.message_start_time}..{stats.message_end_time} ns")
@@ -89,6 +114,12 @@ def main():
             fail(f"{len(indices)} cases, expected at least {a.min_cases}")
         if counted["/study"] != 1 or counted["/study/summary"] != 1:
             fail("expected one /study and one /study/summary message")
+        print(f"  modes: {n_modes} cases with a divergence mode ({n_forces} with box forces), "
+              f"{n_natural} natural modes, on {len(nodes)} model geometries")
+        if a.expect_mode and (n_modes == 0 or n_forces != n_modes):
+            fail("--expect-mode: no divergence modes, or modes without box forces")
+        if a.expect_natural and n_natural == 0:
+            fail("--expect-natural: no natural modes")
         print(f"  OK: {len(indices)} cases, indexes 0..{max(indices) if indices else -1}")
 
 

@@ -18,8 +18,8 @@ use crate::{Sinks, VizError, write_atomic};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use wingdiv_core::results::{
-    CaseResult, ClaimResult, DivergenceMode, ElementShape, Event, GridShape, Observer, RootSummary, StudyInfo,
-    StudySummary, Verdict,
+    CaseResult, ClaimResult, DivergenceMode, ElementShape, Event, GridShape, NaturalMode, Observer, RootSummary,
+    StudyInfo, StudySummary, Verdict,
 };
 
 /// A recording that could not be read.
@@ -433,6 +433,17 @@ pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
                         })
                         .collect(),
                     box_corners: k.box_corners.clone(),
+                    box_forces: m.box_forces.clone(),
+                    natural_modes: m
+                        .natural_modes
+                        .iter()
+                        .map(|n| NaturalMode {
+                            frequency_hz: n.frequency_hz,
+                            eigenvalue: n.eigenvalue,
+                            translations: n.translations.clone(),
+                        })
+                        .collect(),
+                    stored: m.stored,
                 })
             }
         };

@@ -18,9 +18,12 @@
 //!   /wing/{group}/sweep_{deg}/aero/bound_vortices  LineStrips3D: quarter-chord lines
 //!   /wing/{group}/sweep_{deg}/aero/control_points  Points3D: three-quarter chord
 //!   /wing/{group}/sweep_{deg}/aero/box_angles      Arrows3D: mode box angle along the normal
+//!   /wing/{group}/sweep_{deg}/aero/box_lift        Arrows3D: box lift q_D·A·α along the normal
 //!   /plots/U_D/{group}/sweep_{deg}        Scalars: U_D (study speed unit) per case
 //!   /plots/ratio/{group}/sweep_{deg}      Scalars: U_D(θ)/U_D(0)
-//!   /animation/skin, /animation/lines     the animated mode, on the phase_deg timeline only
+//!   /animation/skin, /animation/lines     the animated divergence mode, on phase_deg only
+//!   /animation/natural_{k}/skin, .../lines natural mode k (1 = lowest), on phase_deg only;
+//!   /animation/natural_{k}/info           TextDocument: its frequency (static)
 //!
 //!   timelines: case (index), sweep_mdeg, fiber_mdeg (millidegrees), phase_deg (animation),
 //!              log_line (the /log lines)
@@ -82,7 +85,7 @@ pub struct RerunOptions {
     pub mode_fraction: f64,
     /// Label every grid with its id (many labels: off by default).
     pub node_labels: bool,
-    /// The case animated over the phase timeline (default: the first case with a mode).
+    /// The case animated over the phase timeline (default: the lowest case index with a mode).
     pub animate_case: Option<usize>,
     /// Frames of the animation over one period.
     pub phase_steps: u32,
@@ -322,6 +325,15 @@ pub fn log_lattice(rec: &RecordingStream, base: &str, l: &LatticeShape) -> LogRe
         &rerun::Arrows3D::from_vectors(l.angle_arrows.iter().copied())
             .with_origins(l.force_points.iter().copied())
             .with_colors([rerun::Color::from_rgb(60, 200, 120)]),
+    )?;
+    if l.lift_arrows.is_empty() {
+        return Ok(());
+    }
+    rec.log(
+        format!("{base}/aero/box_lift"),
+        &rerun::Arrows3D::from_vectors(l.lift_arrows.iter().copied())
+            .with_origins(l.force_points.iter().copied())
+            .with_colors([rerun::Color::from_rgb(230, 60, 160)]),
     )
 }
 
@@ -354,24 +366,85 @@ pub fn log_animation(rec: &RecordingStream, mode: &DivergenceMode, factor: f64, 
     Ok(())
 }
 
-/// Send the default layout: the 3D view (showing `wing_base`, the animation, the plots'
-/// group) beside the U_D and ratio plots, with the log below.
-pub fn send_blueprint(rec: &RecordingStream, wing_base: Option<&str>) -> LogResult {
+/// Log the natural modes of `mode` ([`DivergenceMode::natural_modes`]) animated over one
+/// period on the `phase_deg` timeline: mode k (1 = lowest) under `animation/natural_{k}`,
+/// displaced by `factor · sin(phase)` times its translations (largest 1), each set beside
+/// the previous one by a static translation along x (chordwise) so they do not overlap, with
+/// its frequency as a static TextDocument at `animation/natural_{k}/info`.
+pub fn log_natural_animation(rec: &RecordingStream, mode: &DivergenceMode, factor: f64, steps: u32) -> LogResult {
+    let steps = steps.max(1);
+    let (x_lo, x_hi) = mode
+        .grids
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), g| {
+            (lo.min(g.x[0]), hi.max(g.x[0]))
+        });
+    let pitch = if x_hi > x_lo {
+        1.2 * (x_hi - x_lo) + 0.2 * extent(mode)
+    } else {
+        extent(mode)
+    };
+    for (k, n) in mode.natural_modes.iter().enumerate() {
+        let base = format!("animation/natural_{}", k + 1);
+        rec.log_static(
+            base.as_str(),
+            &rerun::Transform3D::from_translation([(pitch * (k + 1) as f64) as f32, 0.0, 0.0]),
+        )?;
+        rec.log_static(
+            format!("{base}/info"),
+            &rerun::TextDocument::new(format!(
+                "natural mode {}: {:.4} Hz (ω² = {:.6e} (rad/s)²)",
+                k + 1,
+                n.frequency_hz,
+                n.eigenvalue
+            )),
+        )?;
+        for i in 0..steps {
+            let phase_deg = 360.0 * f64::from(i) / f64::from(steps);
+            rec.reset_time();
+            rec.set_time_sequence("phase_deg", phase_deg.round() as i64);
+            let s = StructureShape::with_translations(mode, &n.translations, factor * phase_deg.to_radians().sin());
+            rec.log(format!("{base}/skin"), &rerun::Mesh3D::from(&s))?;
+            rec.log(format!("{base}/lines"), &rerun::LineStrips3D::from(&s))?;
+        }
+    }
+    rec.reset_time();
+    Ok(())
+}
+
+/// Send the default layout: the 3D view of `wing_base` in a tab beside a 3D view of the
+/// animations (`/animation/**`, on `phase_deg`), above the U_D and ratio plots and the log; the
+/// time panel on `timeline` (e.g. `fiber_mdeg`), the blueprint and selection panels collapsed.
+pub fn send_blueprint(rec: &RecordingStream, wing_base: Option<&str>, timeline: &str) -> LogResult {
+    use rerun::blueprint::components::PanelState;
     use rerun::blueprint::{
-        Blueprint, BlueprintActivation, Horizontal, Spatial3DView, TextLogView, TimeSeriesView, Vertical,
+        Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, Tabs, TextLogView,
+        TimePanel, TimeSeriesView, Vertical,
     };
     let contents = match wing_base {
-        Some(b) => vec![format!("+ /{b}/**"), "+ /animation/**".to_string()],
-        None => vec!["+ /wing/**".to_string(), "+ /animation/**".to_string()],
+        Some(b) => vec![format!("+ /{b}/**")],
+        None => vec!["+ /wing/**".to_string()],
     };
     let view3d = Spatial3DView::new("wing").with_origin("/").with_contents(contents);
-    let plots = Vertical::new([
+    let modes = Spatial3DView::new("modes (phase_deg): divergence, natural 1, 2, ...")
+        .with_origin("/")
+        .with_contents(["+ /animation/**"]);
+    let views = Tabs::new([view3d.into(), modes.into()]);
+    let plots = Horizontal::new([
         TimeSeriesView::new("U_D").with_origin("/plots/U_D").into(),
         TimeSeriesView::new("U_D / U_D(θ=0)").with_origin("/plots/ratio").into(),
         TextLogView::new("log").into(),
     ]);
-    let root = Horizontal::new([view3d.into(), plots.into()]).with_column_shares([0.6, 0.4]);
-    Blueprint::new(root).send(rec, BlueprintActivation::default())
+    let root = Vertical::new([views.into(), plots.into()]).with_row_shares([0.62, 0.38]);
+    Blueprint::new(root)
+        .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+        .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+        .with_time_panel(
+            TimePanel::new()
+                .with_timeline(timeline)
+                .with_state(PanelState::Collapsed),
+        )
+        .send(rec, BlueprintActivation::default())
 }
 
 /// What a [`RerunObserver`] did, read after the run: the log calls that failed (as text).
@@ -387,6 +460,9 @@ pub struct RerunObserver {
     first_mode: Option<String>,
     log_line: i64,
     errors: RerunOutcome,
+    /// A saved recording's temporary file and its final name: written to the first, renamed
+    /// to the second when the study finishes (also after Ctrl-C), so the `.rrd` is whole or absent.
+    commit: Option<(PathBuf, PathBuf)>,
 }
 
 impl std::fmt::Debug for RerunObserver {
@@ -398,8 +474,17 @@ impl std::fmt::Debug for RerunObserver {
 impl RerunObserver {
     /// Open `target` and log into it.
     pub fn new(target: &RerunTarget, options: RerunOptions) -> Result<RerunObserver, RerunError> {
-        let rec = open_recording(target, &options.recording_id)?;
-        Ok(RerunObserver::with_recording(rec, options))
+        let (opened, commit) = match target {
+            RerunTarget::Save(path) => {
+                let tmp = crate::temp_path(path);
+                (RerunTarget::Save(tmp.clone()), Some((tmp, path.clone())))
+            }
+            other => (other.clone(), None),
+        };
+        let rec = open_recording(&opened, &options.recording_id)?;
+        let mut o = RerunObserver::with_recording(rec, options);
+        o.commit = commit;
+        Ok(o)
     }
 
     /// Log into an open recording (e.g. a memory sink in tests).
@@ -412,6 +497,7 @@ impl RerunObserver {
             first_mode: None,
             log_line: 0,
             errors: Arc::new(Mutex::new(Vec::new())),
+            commit: None,
         }
     }
 
@@ -447,18 +533,35 @@ impl RerunObserver {
         set_case_time(&self.rec, r);
         let res = log_mode(&self.rec, &base, mode, factor, self.options.node_labels);
         self.keep(res);
-        if self.first_mode.is_none() {
-            self.first_mode = Some(base);
-        }
-        let wanted = self.options.animate_case.is_none_or(|i| i == r.index);
-        if wanted && !self.animated {
-            self.animated = true;
-            let res = log_animation(&self.rec, mode, factor, self.options.phase_steps);
-            self.keep(res);
-        }
+    }
+
+    /// The animations of one case (the lowest index with a mode, or `animate_case`), logged at
+    /// the end so that the choice does not depend on the order in which parallel cases finish.
+    fn animate(&mut self, s: &StudySummary) {
+        let wanted = |r: &&CaseResult| self.options.animate_case.is_none_or(|i| i == r.index);
+        let Some(mode) = s.results.iter().filter(wanted).find_map(|r| r.mode.as_ref()) else {
+            return;
+        };
+        self.animated = true;
+        let factor = mode_factor(mode, self.options.mode_fraction);
+        let res = log_animation(&self.rec, mode, factor, self.options.phase_steps);
+        self.keep(res);
+        // Natural modes: their translations are normalised to 1, drawn at the same fraction of
+        // the structure's extent as the divergence mode.
+        let natural_factor = self.options.mode_fraction * extent(mode);
+        let res = log_natural_animation(&self.rec, mode, natural_factor, self.options.phase_steps);
+        self.keep(res);
     }
 
     fn finish(&mut self, s: &StudySummary) {
+        if !self.animated {
+            self.animate(s);
+        }
+        self.first_mode = s
+            .results
+            .iter()
+            .find(|r| r.mode.is_some())
+            .map(|r| format!("wing/{}/{}", group_name(r), sweep_name(r.sweep_deg)));
         let mut styled = std::collections::BTreeSet::new();
         for r in &s.results {
             let key = (group_name(r), sweep_name(r.sweep_deg));
@@ -473,12 +576,27 @@ impl RerunObserver {
             self.keep(res);
         }
         self.rec.reset_time();
-        let res = send_blueprint(&self.rec, self.first_mode.as_deref());
+        // Scrub fiber angle where the cases have one, else the case index.
+        let timeline = if s.results.iter().any(|r| r.diverges && r.fiber_deg.is_some()) {
+            "fiber_mdeg"
+        } else {
+            "case"
+        };
+        let res = send_blueprint(&self.rec, self.first_mode.as_deref(), timeline);
         self.keep(res);
         if let Err(e) = self.rec.flush_blocking()
             && let Ok(mut v) = self.errors.lock()
         {
             v.push(format!("flush: {e}"));
+        }
+        if let Some((tmp, path)) = self.commit.take() {
+            // Closing the file sink writes the footer; then the file moves into place.
+            self.rec.disconnect();
+            if let Err(e) = crate::commit_temp(&tmp, &path)
+                && let Ok(mut v) = self.errors.lock()
+            {
+                v.push(e.to_string());
+            }
         }
     }
 }

@@ -11,8 +11,23 @@ use crate::geometry::{Lattice, Planform, Spacing};
 use crate::spline::{SplineMatrix, SplineSet, SurfaceSpline, ThesisDirect, ThesisIndirect};
 use nalgebra::Vector3;
 use wingdiv_core::generate::bannerman::{BannermanWing, Skin, SkinElement};
-use wingdiv_core::results::{CaseResult, DivergenceMode, ElementShape, GridShape, RootSummary};
-use wingdiv_core::{Model, SolveOptions, Structure};
+use wingdiv_core::results::{CaseResult, DivergenceMode, ElementShape, GridShape, NaturalMode, RootSummary};
+use wingdiv_core::{MassKind, Model, NodeId, SolveOptions, Structure};
+
+/// Mass density given to every material of the generated thesis wing when the study asks for
+/// natural modes (lbf·s²/in⁴): aluminum's 0.1 lb/in³ divided by g = 386.09 in/s². The thesis
+/// gives no mass and the generator has one density for all its materials, so the composite
+/// plies (graphite-epoxy, about 0.057 lb/in³) carry aluminum's density too; natural
+/// frequencies scale as 1/√ρ, the shapes are those of a uniform-density box. Stiffness, and so
+/// every divergence number, does not depend on it.
+pub const THESIS_RHO_LBFS2_IN4: f64 = 0.1 / 386.088_582_677_165_4;
+
+/// Whether the cases compute their divergence modes: the study stores them
+/// (`[output] modes = true`), or records the study (`mcap` or `rerun` sinks), whose
+/// recordings draw the deformed wing.
+pub fn computes_modes(study: &Study) -> bool {
+    study.modes || study.info.sinks.iter().any(|s| s == "mcap" || s == "rerun")
+}
 
 /// The thesis lattice for generator dimensions `p` at forward sweep `sweep_deg`: one strip per
 /// bay centred on each rib station, two boxes whose quarter chords lie on the spar lines
@@ -52,7 +67,11 @@ pub fn case_model(study: &Study, c: &CaseSpec) -> Result<(Model, Option<u32>, La
                 } else {
                     SkinElement::Cquad2
                 },
-                rho: 0.0,
+                rho: if study.natural_modes > 0 {
+                    THESIS_RHO_LBFS2_IN4
+                } else {
+                    0.0
+                },
             };
             let model = wing.model_with(&p.dimensions()).map_err(|e| e.to_string())?;
             Ok((
@@ -223,6 +242,12 @@ pub(crate) fn run_group(study: &Study, cases: &[&CaseSpec], stop: &dyn Fn() -> b
     };
     let mut splines: std::collections::BTreeMap<String, Result<(SplineMatrix, nalgebra::DMatrix<f64>), String>> =
         Default::default();
+    // The structure's natural modes, once for the group (only drawn with a divergence mode).
+    let natural = if study.natural_modes > 0 && computes_modes(study) {
+        natural_modes(&structure, study.natural_modes)
+    } else {
+        Vec::new()
+    };
     for c in cases {
         if stop() {
             return;
@@ -234,7 +259,7 @@ pub(crate) fn run_group(study: &Study, cases: &[&CaseSpec], stop: &dyn Fn() -> b
         match entry {
             Err(e) => r.error = Some(e.clone()),
             Ok((rows, apf)) => {
-                if let Err(e) = solve_case(study, c, &structure, &lattice, rows, apf, &mut r) {
+                if let Err(e) = solve_case(study, c, &structure, &lattice, rows, apf, &natural, &mut r) {
                     r.error = Some(e);
                 }
             }
@@ -280,6 +305,7 @@ fn solve_case(
     lattice: &Lattice,
     rows: &SplineMatrix,
     angles_per_force: &nalgebra::DMatrix<f64>,
+    natural: &[StructureMode],
     r: &mut CaseResult,
 ) -> Result<(), String> {
     let settings = study
@@ -321,10 +347,65 @@ fn solve_case(
     let u_fts = (2.0 * q_psf / study.density_slug_ft3).sqrt();
     r.speed_fts = Some(u_fts);
     r.speed = Some(u_fts / study.fts_per_speed);
-    if study.modes {
-        r.mode = Some(mode_of(structure, lattice, rows, &system, root.q, &root.mode));
+    if computes_modes(study) {
+        let mut mode = mode_of(structure, lattice, rows, &system, root.q, &root.mode);
+        mode.stored = study.modes;
+        mode.natural_modes = natural
+            .iter()
+            .map(|n| NaturalMode {
+                frequency_hz: n.frequency_hz,
+                eigenvalue: n.eigenvalue,
+                translations: on_grids(&mode.grids, &n.translations),
+            })
+            .collect();
+        r.mode = Some(mode);
     }
     Ok(())
+}
+
+/// One natural mode of a structure, before it is put on a divergence mode's grids.
+#[derive(Debug, Clone)]
+pub struct StructureMode {
+    /// Frequency (Hz).
+    pub frequency_hz: f64,
+    /// Eigenvalue ω² ((rad/s)²).
+    pub eigenvalue: f64,
+    /// Translation per grid, normalised to a largest of 1.
+    pub translations: Vec<(NodeId, [f64; 3])>,
+}
+
+/// The `count` lowest natural modes of `structure` (lumped mass). Empty where the structure
+/// has no mass or the eigensolution fails: natural modes are drawn, not used in any number.
+pub fn natural_modes(structure: &Structure, count: usize) -> Vec<StructureMode> {
+    let Ok(m) = structure.modes(count, MassKind::Lumped) else {
+        return Vec::new();
+    };
+    m.shapes
+        .iter()
+        .zip(m.frequencies_hz.iter().zip(&m.eigenvalues))
+        .map(|(u, (f, ev))| {
+            let t: Vec<(NodeId, [f64; 3])> = u.nodes().iter().map(|n| (*n, u.translation(*n))).collect();
+            let largest = t
+                .iter()
+                .map(|(_, v)| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+                .fold(0.0, f64::max);
+            let s = if largest > 0.0 { 1.0 / largest } else { 0.0 };
+            StructureMode {
+                frequency_hz: *f,
+                eigenvalue: *ev,
+                translations: t.into_iter().map(|(n, v)| (n, v.map(|x| x * s))).collect(),
+            }
+        })
+        .collect()
+}
+
+/// Translations in the order of `grids` (zero for a grid the mode does not have).
+fn on_grids(grids: &[GridShape], t: &[(NodeId, [f64; 3])]) -> Vec<[f64; 3]> {
+    let by_id: std::collections::BTreeMap<u32, [f64; 3]> = t.iter().map(|(n, v)| (n.0, *v)).collect();
+    grids
+        .iter()
+        .map(|g| by_id.get(&g.grid).copied().unwrap_or([0.0; 3]))
+        .collect()
 }
 
 /// The structural shape of a divergence mode: the deflection under the mode's box forces at q.
@@ -337,6 +418,7 @@ fn mode_of(
     angles: &[f64],
 ) -> DivergenceMode {
     let x = nalgebra::DVector::from_column_slice(angles);
+    // The box lift at q for this mode: q · A · α (A per unit q and unit angle).
     let f = &system.q_matrix * x * q;
     let p = rows.transfer_forces(f.as_slice());
     let u = structure.solve_loads(&[p]);
@@ -377,5 +459,8 @@ fn mode_of(
             .iter()
             .map(|b| b.corners.map(|c| [c.x, c.y, c.z]))
             .collect(),
+        box_forces: f.as_slice().to_vec(),
+        natural_modes: Vec::new(),
+        stored: true,
     }
 }

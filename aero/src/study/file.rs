@@ -26,6 +26,7 @@
 //! dir = "wingdiv-out"                   # relative to the working directory
 //! sinks = ["tables", "plots", "report"] # also "mcap", "rerun"
 //! modes = false                         # store each divergence mode
+//! natural_modes = 0                     # lowest natural modes per structure, for recordings
 //! roots = 6                             # lowest roots kept per case
 //! export_bdf = false                    # write every case as a deck into dir/bdf
 //!
@@ -133,6 +134,8 @@ pub struct OutputTable {
     pub sinks: Spanned<Vec<String>>,
     /// Store each divergence mode.
     pub modes: bool,
+    /// Lowest natural (vibration) modes per distinct structure, for the recordings (0: none).
+    pub natural_modes: Spanned<i64>,
     /// Lowest roots kept per case.
     pub roots: Spanned<i64>,
     /// Write every case as a deck.
@@ -145,6 +148,7 @@ impl Default for OutputTable {
             dir: "wingdiv-out".into(),
             sinks: Spanned::new(0..0, vec!["tables".into(), "plots".into(), "report".into()]),
             modes: false,
+            natural_modes: Spanned::new(0..0, 0),
             roots: Spanned::new(0..0, 6),
             export_bdf: false,
         }
@@ -273,6 +277,15 @@ impl OutputTable {
             v.push(located(
                 self.roots.span().start,
                 format!("roots = {}: expected at least 1", self.roots.get_ref()),
+            ));
+        }
+        if !(0..=100).contains(self.natural_modes.get_ref()) {
+            v.push(located(
+                self.natural_modes.span().start,
+                format!(
+                    "natural_modes = {}: expected 0 (none) to 100",
+                    self.natural_modes.get_ref()
+                ),
             ));
         }
         v

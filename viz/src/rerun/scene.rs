@@ -45,11 +45,19 @@ pub struct StructureShape {
 impl StructureShape {
     /// The structure displaced by `factor` times the mode translations.
     pub fn new(mode: &DivergenceMode, factor: f64) -> StructureShape {
-        let t_max = max_translation(mode);
+        let t: Vec<[f64; 3]> = mode.grids.iter().map(|g| g.t).collect();
+        StructureShape::with_translations(mode, &t, factor)
+    }
+
+    /// The structure of `mode` displaced by `factor` times other translations `t` (one per
+    /// grid of the mode, in its order; e.g. a natural mode), coloured by their magnitude.
+    pub fn with_translations(mode: &DivergenceMode, t: &[[f64; 3]], factor: f64) -> StructureShape {
+        let t_max = t.iter().map(|v| norm(*v)).fold(0.0, f64::max);
         let mut at: BTreeMap<u32, ([f32; 3], f32)> = BTreeMap::new();
-        for g in &mode.grids {
-            let p = [0, 1, 2].map(|k| (g.x[k] + factor * g.t[k]) as f32);
-            let m = if t_max > 0.0 { (norm(g.t) / t_max) as f32 } else { 0.0 };
+        for (i, g) in mode.grids.iter().enumerate() {
+            let ti = t.get(i).copied().unwrap_or([0.0; 3]);
+            let p = [0, 1, 2].map(|k| (g.x[k] + factor * ti[k]) as f32);
+            let m = if t_max > 0.0 { (norm(ti) / t_max) as f32 } else { 0.0 };
             at.insert(g.grid, (p, m));
         }
         let mut s = StructureShape {
@@ -160,6 +168,12 @@ pub struct LatticeShape {
     /// Arrow at each force point: the box normal times the mode's box angle (largest = 1),
     /// times `arrow_length`.
     pub angle_arrows: Vec<[f32; 3]>,
+    /// Arrow at each force point: the box normal times the box lift of the mode
+    /// ([`DivergenceMode::box_forces`]), the largest `arrow_length` long (empty without
+    /// forces).
+    pub lift_arrows: Vec<[f32; 3]>,
+    /// The length scale of [`Self::lift_arrows`]: model length per unit force.
+    pub length_per_force: f64,
 }
 
 impl LatticeShape {
@@ -173,7 +187,13 @@ impl LatticeShape {
             control_points: Vec::new(),
             force_points: mode.box_points.iter().map(|p| f(*p)).collect(),
             angle_arrows: Vec::new(),
+            lift_arrows: Vec::new(),
+            length_per_force: 0.0,
         };
+        let f_max = mode.box_forces.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        if f_max > 0.0 {
+            l.length_per_force = arrow_length / f_max;
+        }
         for (i, c) in mode.box_corners.iter().enumerate() {
             l.outlines.push(vec![f(c[0]), f(c[1]), f(c[2]), f(c[3]), f(c[0])]);
             let (a, b) = (lerp(c[0], c[3], 0.25), lerp(c[1], c[2], 0.25));
@@ -195,6 +215,14 @@ impl LatticeShape {
                 let alpha = mode.box_angles.get(i).copied().unwrap_or(0.0);
                 let s = if len > 0.0 { alpha * arrow_length / len } else { 0.0 };
                 l.angle_arrows.push(n.map(|x| (x * s) as f32));
+                if let Some(force) = mode.box_forces.get(i) {
+                    let s = if len > 0.0 {
+                        force * l.length_per_force / len
+                    } else {
+                        0.0
+                    };
+                    l.lift_arrows.push(n.map(|x| (x * s) as f32));
+                }
             }
         }
         l
@@ -253,6 +281,9 @@ mod tests {
                 [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [1.0, 0.0, 0.0]],
                 [[0.0, 1.0, 0.0], [0.0, 2.0, 0.0], [1.0, 2.0, 0.0], [1.0, 1.0, 0.0]],
             ],
+            box_forces: vec![-3.0, 6.0],
+            natural_modes: Vec::new(),
+            stored: true,
         }
     }
 
@@ -283,6 +314,27 @@ mod tests {
         assert_eq!(l.control_points[0], [0.75, 0.5, 0.0]);
         assert_eq!(l.angle_arrows[1], [0.0, 0.0, 2.0]);
         assert_eq!(l.angle_arrows[0], [0.0, 0.0, 1.0]);
+        assert_eq!(
+            l.lift_arrows,
+            vec![[0.0, 0.0, -1.0], [0.0, 0.0, 2.0]],
+            "largest lift 2 long, signed"
+        );
+        assert!((l.length_per_force - 1.0 / 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn other_translations_displace_and_colour() {
+        let m = plate();
+        let t = vec![
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, -4.0],
+            [0.0, 0.0, 0.0],
+        ];
+        let s = StructureShape::with_translations(&m, &t, 0.5);
+        assert_eq!(s.skin_positions[3], [1.0, 0.0, -2.0]);
+        assert_eq!(s.skin_magnitude, vec![0.0, 0.0, 0.0, 1.0]);
     }
 
     #[test]

@@ -45,17 +45,20 @@ pub fn lattice_from_aerodata(aero: &AeroData, geometry: &Geometry) -> Result<Lat
                 to_aero(&b.corners[2]),
                 to_aero(&b.corners[1]),
             ];
-            let mut ab = AeroBox::from_corners(b.id, b.strip, c)?;
+            let mut ab = AeroBox::from_corners(b.id, b.strip, c).map_err(|e| locate(aero, e))?;
             if ab.normal.z < 0.0 {
                 ab.normal = -ab.normal;
             }
             out.push(ab);
         }
         if out.len() != nspan * nchord {
-            return Err(AeroError::Geometry {
-                box_id: eid,
-                message: format!("panel has {} boxes, not {nspan} x {nchord}", out.len()),
-            });
+            return Err(locate(
+                aero,
+                AeroError::Geometry {
+                    box_id: eid,
+                    message: format!("panel has {} boxes, not {nspan} x {nchord}", out.len()),
+                },
+            ));
         }
         surfaces.push(Surface {
             name: format!("CAERO {eid}"),
@@ -65,4 +68,48 @@ pub fn lattice_from_aerodata(aero: &AeroData, geometry: &Geometry) -> Result<Lat
         });
     }
     Ok(Lattice::new(surfaces))
+}
+
+/// The panel card that holds box `id`, with its file and line (`CAERO1 1001 at deck.bdf:24`).
+pub fn box_place(aero: &AeroData, id: u32) -> Option<String> {
+    let eid = aero.panel_of_box(id)?;
+    if let Some(p) = aero.caero1s.get(&eid) {
+        return Some(format!("CAERO1 {eid} at {}", p.source));
+    }
+    aero.caero4s.get(&eid).map(|p| format!("CAERO4 {eid} at {}", p.source))
+}
+
+/// An aerodynamic error about a deck's boxes, with the panel card, file and line of every
+/// box it names added to its message (the models know boxes by id only).
+pub fn locate(aero: &AeroData, e: AeroError) -> AeroError {
+    let at = |id: u32| box_place(aero, id).map(|p| format!("box {id} is on {p}"));
+    match e {
+        AeroError::Geometry { box_id, message } => match at(box_id) {
+            Some(p) => AeroError::Geometry {
+                box_id,
+                message: format!("{message} ({p})"),
+            },
+            None => AeroError::Geometry { box_id, message },
+        },
+        AeroError::Singular {
+            model,
+            target_box,
+            source_box,
+            message,
+        } => {
+            let places: Vec<String> = [target_box, source_box].into_iter().filter_map(at).collect();
+            AeroError::Singular {
+                model,
+                target_box,
+                source_box,
+                message: if places.is_empty() {
+                    message
+                } else {
+                    format!("{message} ({})", places.join("; "))
+                },
+            }
+        }
+        AeroError::IllConditioned { condition, boxes } => AeroError::IllConditioned { condition, boxes },
+        e => e,
+    }
 }

@@ -52,7 +52,9 @@ impl AeroBox {
         if chord.is_nan() || chord <= 1e-9 * scale || area.is_nan() || area <= 0.0 {
             return Err(AeroError::Geometry {
                 box_id: id,
-                message: format!("has zero chord or area (chord {chord:e}); check its corner points"),
+                message: format!(
+                    "has zero chord or area (chord {chord:e}, area {area:e}; zero area with a chord: its inboard and outboard edges coincide, zero span); check its corner points"
+                ),
             });
         }
         let a = li + 0.25 * (ti - li);
@@ -271,6 +273,21 @@ impl Planform {
         };
         check(&self.span_edges, "spanwise")?;
         check(&self.chord_edges, "chordwise")?;
+        let finite = self.root_le.iter().chain(self.tip_le.iter()).all(|v| v.is_finite())
+            && self.root_chord.is_finite()
+            && self.tip_chord.is_finite();
+        if !finite {
+            return Err(AeroError::Geometry {
+                box_id: self.first_id,
+                message: format!(
+                    "root_le {:?}, root_chord {}, tip_le {:?}, tip_chord {}: every coordinate and chord must be finite (not NaN or inf)",
+                    self.root_le.as_slice(),
+                    self.root_chord,
+                    self.tip_le.as_slice(),
+                    self.tip_chord
+                ),
+            });
+        }
         if self.root_chord.is_nan() || self.root_chord <= 0.0 || self.tip_chord.is_nan() || self.tip_chord < 0.0 {
             return Err(AeroError::Geometry {
                 box_id: self.first_id,

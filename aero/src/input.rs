@@ -95,6 +95,26 @@ struct ManySurfaces {
 pub struct SurfaceInput {
     /// The specs, in order.
     pub specs: Vec<SurfaceSpec>,
+    /// The file the specs came from (for messages).
+    file: String,
+    /// The 1-based line of each surface's table header (0: unknown).
+    lines: Vec<usize>,
+}
+
+/// Most boxes a surface file may ask for; more is an error that names the count, not an
+/// allocation that cannot be had.
+pub const MAX_BOXES: usize = 100_000;
+
+/// The 1-based line of each `[surface]` / `[[surface]]` header, in order.
+fn header_lines(text: &str) -> Vec<usize> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| {
+            let t = l.trim_start();
+            t.starts_with("[[surface]]") || t.starts_with("[surface]")
+        })
+        .map(|(i, _)| i + 1)
+        .collect()
 }
 
 impl SurfaceInput {
@@ -122,7 +142,65 @@ impl SurfaceInput {
                 ));
             }
         };
-        Ok(SurfaceInput { specs })
+        Ok(SurfaceInput {
+            specs,
+            file: file.to_string(),
+            lines: header_lines(text),
+        })
+    }
+
+    /// Where surface `k` (0-based) is written: `file:line: surface k+1`.
+    fn place(&self, k: usize) -> String {
+        match self.lines.get(k).copied().filter(|l| *l > 0) {
+            Some(l) => format!("{}:{l}: surface {}", self.file, k + 1),
+            None => format!("{}: surface {}", self.file, k + 1),
+        }
+    }
+
+    /// The surface (0-based) that holds box `id` of [`SurfaceInput::lattice`].
+    fn surface_of_box(&self, id: u32) -> Option<usize> {
+        let mut next = 1u32;
+        for (k, s) in self.specs.iter().enumerate() {
+            let n = |v: Option<usize>, l: &SpacingSpec| match l {
+                SpacingSpec::List(l) => l.len().saturating_sub(1),
+                _ => v.unwrap_or(0),
+            };
+            let count = n(s.nspan, &s.span_spacing).saturating_mul(n(s.nchord, &s.chord_spacing));
+            let end = next.saturating_add(u32::try_from(count).unwrap_or(u32::MAX));
+            if (next..end).contains(&id) {
+                return Some(k);
+            }
+            next = end;
+        }
+        None
+    }
+
+    /// An error of the aero models about this input's boxes, with the file, line and
+    /// surface of each box it names added to its message.
+    pub fn locate(&self, e: AeroError) -> AeroError {
+        let at = |id: u32| {
+            self.surface_of_box(id)
+                .map(|k| format!("box {id} is in {}", self.place(k)))
+                .unwrap_or_else(|| format!("box {id} is in {}", self.file))
+        };
+        match e {
+            AeroError::Geometry { box_id, message } if !message.contains(&self.file) => AeroError::Geometry {
+                box_id,
+                message: format!("{message} ({})", at(box_id)),
+            },
+            AeroError::Singular {
+                model,
+                target_box,
+                source_box,
+                message,
+            } => AeroError::Singular {
+                model,
+                target_box,
+                source_box,
+                message: format!("{message} ({}; {})", at(target_box), at(source_box)),
+            },
+            e => e,
+        }
     }
 
     /// The lattice of all surfaces (box ids numbered on from 1).
@@ -136,12 +214,25 @@ impl SurfaceInput {
                     (Some(n), _) if n >= 1 => Ok(n),
                     _ => Err(AeroError::Geometry {
                         box_id: next_id,
-                        message: format!("surface {}: {what} must be a positive integer", k + 1),
+                        message: format!("{what} must be a positive integer"),
                     }),
                 }
             };
-            let ns = need(s.nspan, &s.span_spacing, "nspan")?;
-            let nc = need(s.nchord, &s.chord_spacing, "nchord")?;
+            let located = |e: AeroError| match e {
+                AeroError::Geometry { box_id, message } => AeroError::Geometry {
+                    box_id,
+                    message: format!("{}: {message}", self.place(k)),
+                },
+                e => e,
+            };
+            let ns = need(s.nspan, &s.span_spacing, "nspan").map_err(located)?;
+            let nc = need(s.nchord, &s.chord_spacing, "nchord").map_err(located)?;
+            if ns.saturating_mul(nc) > MAX_BOXES {
+                return Err(located(AeroError::Geometry {
+                    box_id: next_id,
+                    message: format!("nspan x nchord = {ns} x {nc} boxes; the limit is {MAX_BOXES} boxes per surface"),
+                }));
+            }
             let p = Planform {
                 name: s.name.clone().unwrap_or_else(|| format!("surface{}", k + 1)),
                 root_le: Vector3::from(s.root_le),
@@ -152,7 +243,7 @@ impl SurfaceInput {
                 chord_edges: s.chord_spacing.edges(nc),
                 first_id: next_id,
             };
-            let surf = p.surface()?;
+            let surf = p.surface().map_err(located)?;
             next_id += surf.boxes.len() as u32;
             surfaces.push(surf);
         }

@@ -455,7 +455,10 @@ pub fn run_deck(deck: &LoadedDeck, options: &DivergenceOptions) -> Result<DeckDi
             let q = match forces.get(&mach.to_bits()) {
                 Some(q) => q.clone(),
                 None => {
-                    let q = aero_model.force_matrix(&lattice, &flow)?;
+                    // Errors about boxes get the panel card, file and line of each box.
+                    let q = aero_model
+                        .force_matrix(&lattice, &flow)
+                        .map_err(|e| crate::deck::locate(&aero, e))?;
                     forces.insert(mach.to_bits(), q.clone());
                     q
                 }

@@ -8,6 +8,9 @@ use crate::error::ModelError;
 use crate::source::Source;
 use std::fmt;
 
+/// The largest id a card may give (Nastran's limit: eight digits).
+pub const MAX_ID: u32 = 99_999_999;
+
 /// One field value of a card.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Field {
@@ -143,24 +146,32 @@ impl Card {
         Ok(self.opt_int(i, name)?.unwrap_or(default))
     }
 
-    /// A required positive integer id that fits u32.
+    /// A required positive integer id, 1 to [`MAX_ID`] (Nastran's eight digits).
     pub fn id_field(&self, i: usize, name: &str) -> Result<u32, ModelError> {
         let v = self.int(i, name)?;
         u32::try_from(v)
             .ok()
-            .filter(|v| *v > 0)
-            .ok_or_else(|| self.error(format!("field {i} ({name}) is {v}, expected a positive id below 2^32")))
+            .filter(|v| (1..=MAX_ID).contains(v))
+            .ok_or_else(|| {
+                self.error(format!(
+                    "field {i} ({name}) is {v}, expected a positive id from 1 to {MAX_ID}"
+                ))
+            })
     }
 
-    /// An optional positive id (blank or 0 gives `None`).
+    /// An optional positive id, 1 to [`MAX_ID`] (blank or 0 gives `None`).
     pub fn opt_id(&self, i: usize, name: &str) -> Result<Option<u32>, ModelError> {
         match self.opt_int(i, name)? {
             None | Some(0) => Ok(None),
             Some(v) => u32::try_from(v)
                 .ok()
-                .filter(|v| *v > 0)
+                .filter(|v| (1..=MAX_ID).contains(v))
                 .map(Some)
-                .ok_or_else(|| self.error(format!("field {i} ({name}) is {v}, expected a positive id"))),
+                .ok_or_else(|| {
+                    self.error(format!(
+                        "field {i} ({name}) is {v}, expected a positive id from 1 to {MAX_ID} (or blank)"
+                    ))
+                }),
         }
     }
 

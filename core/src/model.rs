@@ -503,7 +503,11 @@ impl Model {
                 Ok(e) => {
                     let nodes = e.nodes();
                     let mut seen = std::collections::HashSet::new();
-                    if let Some(n) = nodes.iter().find(|n| !seen.insert(**n)) {
+                    if let Some(n) = nodes.iter().find(|n| !self.nodes.contains_key(n)) {
+                        // Element types that take no geometry (scalar springs and masses,
+                        // GENEL) do not look their grids up: check them all here.
+                        errors.push(c.error(format!("refers to {n}, which is not defined; add its GRID card")));
+                    } else if let Some(n) = nodes.iter().find(|n| !seen.insert(**n)) {
                         errors.push(c.error(format!("connects {n} twice; each node may appear once")));
                     } else {
                         out.push(e);

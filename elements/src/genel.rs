@@ -104,6 +104,8 @@ pub fn grid_component(card: &Card, i: usize, gname: &str, cname: &str) -> Result
     Ok((g, d))
 }
 
+/// Most UI + UD DOFs of one GENEL (its dense matrices grow as the square of the count).
+pub const MAX_GENEL_DOFS: usize = 1000;
 fn word(card: &Card, i: usize) -> Option<&str> {
     match card.field(i) {
         Field::Str(s) => Some(s.as_str()),
@@ -166,6 +168,13 @@ fn build_genel(card: &Card, _ctx: &BuildContext<'_>) -> Result<Box<dyn Element>,
     let (m, n) = (ui.len(), ud.len());
     if m == 0 {
         return Err(card.error("has no UI (independent) DOFs; list (grid, component) pairs from field 3"));
+    }
+    // The element's dense matrices are (m + n)^2 and (6 nodes)^2: bound them before any
+    // allocation (a GENEL of a million DOFs is a mistake, not a model).
+    if m + n > MAX_GENEL_DOFS {
+        return Err(card.error(format!(
+            "has {m} UI and {n} UD DOFs; the limit is {MAX_GENEL_DOFS} DOFs per GENEL (its dense matrices grow as the square)"
+        )));
     }
     let zv = read_values(card, &mut i, if flexibility { "Z" } else { "K" })?;
     if zv.len() != m * (m + 1) / 2 {

@@ -72,7 +72,7 @@ fn impossible_values_all_reported_with_lines() {
 
 #[test]
 fn model_table_errors() {
-    let e = parse_err("[model]\nsource = \"thesis\"\n[model.thesis]\nn_bays = 12\nt_ply_in = -1.0\n[[cases]]\n");
+    let e = parse_err("[model]\nsource = \"thesis\"\n[model.thesis]\nn_bays = 0\nt_ply_in = -1.0\n[[cases]]\n");
     assert!(
         e.contains("line 3") && e.contains("n_bays") && e.contains("t_ply_in"),
         "{e}"

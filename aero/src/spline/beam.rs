@@ -165,6 +165,12 @@ impl Spline for BeamSpline {
                 missing.join(", ")
             )));
         }
+        let positions: Vec<Vector3<f64>> = self
+            .grids
+            .iter()
+            .filter_map(|g| NodePoint::of(structure, *g).map(|p| p.pos))
+            .collect();
+        super::check_reach(label, &positions, lattice, boxes)?;
         // The attached functionals: (functional, flexibility, node, structural direction, rotation?).
         let mut att: Vec<(Functional, f64, NodePoint, Vector3<f64>, bool)> = Vec::new();
         for g in &self.grids {

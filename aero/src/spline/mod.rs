@@ -327,6 +327,43 @@ pub fn combine(
     Ok(out)
 }
 
+/// How far a spline's structural points may lie from its boxes, in multiples of the boxes'
+/// size (the diagonal of their bounding box): beyond it the points are "out of reach".
+pub const REACH_FACTOR: f64 = 10.0;
+
+/// A spline whose nearest structural point is farther from every box than [`REACH_FACTOR`]
+/// times the boxes' size has no structural point in reach (a unit mix-up, or the wrong
+/// SET1): an error that names the distance and the size, rather than an extrapolation.
+pub(crate) fn check_reach(
+    label: &str,
+    points: &[nalgebra::Vector3<f64>],
+    lattice: &Lattice,
+    boxes: &[usize],
+) -> Result<(), AeroError> {
+    let corners: Vec<nalgebra::Vector3<f64>> = boxes
+        .iter()
+        .filter_map(|b| lattice.boxes.get(*b))
+        .flat_map(|b| b.corners.iter().copied())
+        .collect();
+    if corners.is_empty() || points.is_empty() {
+        return Ok(());
+    }
+    let lo = corners.iter().fold(corners[0], |a, c| a.inf(c));
+    let hi = corners.iter().fold(corners[0], |a, c| a.sup(c));
+    let size = (hi - lo).norm();
+    let nearest = boxes
+        .iter()
+        .filter_map(|b| lattice.boxes.get(*b))
+        .flat_map(|b| points.iter().map(move |p| (p - b.force_point()).norm()))
+        .fold(f64::INFINITY, f64::min);
+    if !(nearest.is_finite() && size.is_finite()) || nearest > REACH_FACTOR * size.max(1e-300) {
+        return Err(AeroError::Unsupported(format!(
+            "{label}: no structural point in reach: the nearest SET1 grid is {nearest:.4e} from its boxes, more than {REACH_FACTOR} times their size {size:.4e}; check the SET1 and the units of the grids and panels"
+        )));
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

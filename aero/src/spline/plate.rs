@@ -150,6 +150,7 @@ impl Spline for PlateSpline {
             )));
         }
         let pts: Vec<NodePoint> = self.grids.iter().filter_map(|g| NodePoint::of(structure, *g)).collect();
+        super::check_reach(label, &pts.iter().map(|p| p.pos).collect::<Vec<_>>(), lattice, boxes)?;
         let local: Vec<(f64, f64)> = pts
             .iter()
             .map(|p| ((p.pos - o).dot(&e1), (p.pos - o).dot(&e2)))

@@ -6,6 +6,21 @@ use super::values::{Located, Ply, located, numbers};
 use std::collections::BTreeMap;
 use toml::Spanned;
 
+/// The numeric parameters a case's `params` may sweep for a source kind (empty: unknown
+/// kind, checked later).
+fn numeric_params(source: &str) -> Vec<String> {
+    let table = match source {
+        "thesis" | "deck" => super::ModelSource::Thesis(super::ThesisParams::default()).table(),
+        "stick" => super::ModelSource::Stick(super::StickWing::default()).table(),
+        _ => return Vec::new(),
+    };
+    table
+        .iter()
+        .filter(|(_, v)| v.is_float() || v.is_integer())
+        .map(|(k, _)| k.clone())
+        .collect()
+}
+
 /// The skin layup of a case.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Layup {
@@ -185,7 +200,18 @@ pub fn expand_group(g: &Spanned<CaseGroup>, source: &str, aero_names: &[&str]) -
         ));
     }
     let mut params: Vec<(String, Vec<f64>)> = Vec::new();
+    let known = numeric_params(source);
     for (k, v) in &g.params {
+        if !known.is_empty() && !known.contains(k) {
+            errors.push(located(
+                v.span().start,
+                format!(
+                    "params.{k}: not a numeric parameter of the {source} source; expected one of {}",
+                    known.join(", ")
+                ),
+            ));
+            continue;
+        }
         match numbers(&format!("params.{k}"), v) {
             Ok(x) => params.push((k.clone(), x)),
             Err(e) => errors.push(e),

@@ -108,10 +108,13 @@ impl CaseControl {
         }
         for (l, src) in joined {
             let u = l.to_ascii_uppercase();
-            let issue = |m: String| ReadIssue {
-                source: src.clone(),
-                card: Some("case control".into()),
-                message: m,
+            let issue = |m: String| {
+                let class = if m.contains("positive integer") {
+                    crate::error::ErrorClass::Range
+                } else {
+                    crate::error::ErrorClass::Syntax
+                };
+                ReadIssue::new(class, src.clone(), Some("case control".into()), m)
             };
             if let Some(rest) = u.strip_prefix("SUBCASE") {
                 match rest.trim().parse::<u32>() {

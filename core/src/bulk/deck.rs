@@ -5,7 +5,7 @@
 use super::case::CaseControl;
 use super::lexer::{CardLexer, ReadIssue};
 use crate::card::Card;
-use crate::error::ModelError;
+use crate::error::{ErrorClass, ModelError};
 use crate::model::Model;
 use crate::source::Source;
 use std::collections::BTreeMap;
@@ -14,6 +14,9 @@ use std::sync::Arc;
 
 /// Largest input line accepted (characters); longer lines are an error, not a hang.
 pub const MAX_LINE_CHARS: usize = 1 << 20;
+
+/// Largest input file read (bytes); a larger one is an error that states its size.
+pub const MAX_FILE_BYTES: u64 = 4 << 30;
 
 /// A deck read from files, before the model is built.
 #[derive(Debug, Clone, Default)]
@@ -34,6 +37,45 @@ pub struct Deck {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}", .0.iter().map(|i| i.to_string()).collect::<Vec<_>>().join("\n"))]
 pub struct ReadError(pub Vec<ReadIssue>);
+
+impl ReadError {
+    /// The class of the first problem.
+    pub fn class(&self) -> ErrorClass {
+        self.0.first().map_or(ErrorClass::Other, |i| i.class)
+    }
+
+    /// The classes of every problem, in order.
+    pub fn classes(&self) -> Vec<ErrorClass> {
+        self.0.iter().map(|i| i.class).collect()
+    }
+}
+
+/// Lines longer than [`MAX_LINE_CHARS`] are reported and read as blank, so that nothing
+/// downstream copies or scans them.
+fn guard_lines<'a>(text: &'a str, first_line: u32, file: &Arc<str>, issues: &mut Vec<ReadIssue>) -> Vec<&'a str> {
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if l.len() > MAX_LINE_CHARS {
+                issues.push(ReadIssue::new(
+                    ErrorClass::Resource,
+                    Source {
+                        file: file.clone(),
+                        line: first_line + i as u32 + 1,
+                    },
+                    None,
+                    format!(
+                        "line of {} characters; the limit is {MAX_LINE_CHARS}: is this a deck? Split the line into cards",
+                        l.len()
+                    ),
+                ));
+                ""
+            } else {
+                l
+            }
+        })
+        .collect()
+}
 
 /// Options of the reader.
 #[derive(Debug, Clone, Copy, Default)]
@@ -66,17 +108,22 @@ impl Deck {
     pub fn parse(text: &str, path: &Path) -> Result<Deck, ReadError> {
         let file: Arc<str> = Arc::from(path.display().to_string());
         let mut deck = Deck::default();
-        let lines: Vec<&str> = text.lines().collect();
+        let lines = guard_lines(text, 0, &file, &mut deck.issues);
         let bulk_start = lines.iter().position(|l| {
             let u = l.trim().to_ascii_uppercase();
             u.starts_with("BEGIN") && u.contains("BULK")
         });
         let Some(bulk_start) = bulk_start else {
-            return Err(ReadError(vec![ReadIssue {
-                source: Source { file, line: lines.len() as u32 },
-                card: None,
-                message: "no BEGIN BULK line: a deck needs executive and case control, then BEGIN BULK, the bulk data and ENDDATA".into(),
-            }]));
+            deck.issues.push(ReadIssue::new(
+                ErrorClass::Syntax,
+                Source {
+                    file,
+                    line: lines.len().max(1) as u32,
+                },
+                None,
+                "no BEGIN BULK line: a deck needs executive and case control, then BEGIN BULK, the bulk data and ENDDATA",
+            ));
+            return Err(ReadError(deck.issues));
         };
         let mut in_case = false;
         let mut case_lines = Vec::new();
@@ -103,14 +150,15 @@ impl Deck {
         }
         if !in_case && !deck.executive.is_empty() {
             // Executive control without CEND: treat what follows as case control anyway.
-            deck.issues.push(ReadIssue {
-                source: Source {
+            deck.issues.push(ReadIssue::new(
+                ErrorClass::Syntax,
+                Source {
                     file: file.clone(),
                     line: bulk_start as u32 + 1,
                 },
-                card: None,
-                message: "no CEND line before BEGIN BULK; add CEND after the executive control".into(),
-            });
+                None,
+                "no CEND line before BEGIN BULK; add CEND after the executive control",
+            ));
         }
         deck.case = CaseControl::parse(&case_lines, &mut deck.issues);
         let mut stack = vec![canonical(path)];
@@ -125,15 +173,15 @@ impl Deck {
             &mut ended,
         );
         if !ended {
-            deck.issues.push(ReadIssue {
-                source: Source {
+            deck.issues.push(ReadIssue::new(
+                ErrorClass::Syntax,
+                Source {
                     file,
                     line: lines.len() as u32,
                 },
-                card: None,
-                message: "the bulk data has no ENDDATA line; the file may be truncated. End the bulk data with ENDDATA"
-                    .into(),
-            });
+                None,
+                "the bulk data has no ENDDATA line; the file may be truncated. End the bulk data with ENDDATA",
+            ));
         }
         if deck.issues.is_empty() {
             Ok(deck)
@@ -158,6 +206,13 @@ impl Deck {
                 Err(e) => errors.push(e),
             }
         }
+        let mut first_unknown: Option<&Card> = None;
+        for c in &self.cards {
+            if unknown.contains_key(&c.name) {
+                first_unknown = Some(c);
+                break;
+            }
+        }
         if errors.is_empty() {
             match model.validate() {
                 Ok(_) => errors.extend(self.check_case_references(&model)),
@@ -178,16 +233,25 @@ impl Deck {
                 .collect::<Vec<_>>()
                 .join(", ");
             if options.strict {
+                let (source_loc, card) = first_unknown
+                    .map(|c| (c.source.clone(), c.name.clone()))
+                    .unwrap_or_default();
                 errors.push(ModelError::Card {
-                    source_loc: self.cards.first().map(|c| c.source.clone()).unwrap_or_default(),
-                    card: "deck".into(),
+                    source_loc,
+                    card,
                     id: None,
-                    message: format!("unknown cards (not allowed with --strict): {list}"),
+                    message: format!(
+                        "unknown cards (not allowed with --strict): {list}; this is the first; remove them or drop --strict"
+                    ),
                 });
             } else {
                 warnings.push(format!("cards wingdiv does not know were kept but not used: {list}"));
             }
         }
+        // The same problem can be found by two checks (the frames by the model and by the
+        // aerodynamic data): report it once.
+        let mut seen = std::collections::HashSet::new();
+        errors.retain(|e| seen.insert(e.to_string()));
         ModelError::collect(errors)?;
         Ok(LoadedDeck {
             deck: self,
@@ -253,21 +317,60 @@ fn canonical(p: &Path) -> PathBuf {
 }
 
 fn read_text(path: &Path, from: &Source) -> Result<String, ReadError> {
+    let (class, card, what) = if from.line > 0 {
+        (ErrorClass::Include, Some("INCLUDE".to_string()), "cannot include")
+    } else {
+        (ErrorClass::Io, None, "cannot read")
+    };
+    // A device, pipe or directory would be read forever (`/dev/zero`) or block
+    // (`/dev/stdin`): only regular files of a bounded size are read.
+    match std::fs::metadata(path) {
+        Ok(m) if !m.is_file() => {
+            return Err(ReadError(vec![ReadIssue::new(
+                class,
+                from.clone(),
+                card,
+                format!(
+                    "{what} {}: it is not a regular file (a directory, device or pipe); name a deck file",
+                    path.display()
+                ),
+            )]));
+        }
+        Ok(m) if m.len() > MAX_FILE_BYTES => {
+            return Err(ReadError(vec![ReadIssue::new(
+                ErrorClass::Resource,
+                from.clone(),
+                card,
+                format!(
+                    "{what} {}: the file has {} bytes; the limit is {MAX_FILE_BYTES}",
+                    path.display(),
+                    m.len()
+                ),
+            )]));
+        }
+        _ => {}
+    }
     let bytes = std::fs::read(path).map_err(|e| {
-        ReadError(vec![ReadIssue {
-            source: from.clone(),
-            card: None,
-            message: format!("cannot read {}: {e}", path.display()),
-        }])
+        ReadError(vec![ReadIssue::new(
+            class,
+            from.clone(),
+            card,
+            format!("{what} {}: {e}", path.display()),
+        )])
     })?;
     String::from_utf8(bytes).map_err(|e| {
         let upto = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = upto.iter().filter(|b| **b == b'\n').count() as u32 + 1;
-        ReadError(vec![ReadIssue {
-            source: Source::new(path.display().to_string(), line),
-            card: None,
-            message: "the file is not text (invalid UTF-8 bytes); bulk data must be ASCII".into(),
-        }])
+        ReadError(vec![ReadIssue::new(
+            ErrorClass::Encoding,
+            Source::new(path.display().to_string(), line),
+            None,
+            format!(
+                "the file is not text (invalid UTF-8 byte 0x{:02x} at byte {}); bulk data must be ASCII",
+                e.as_bytes().get(e.utf8_error().valid_up_to()).copied().unwrap_or(0),
+                e.utf8_error().valid_up_to()
+            ),
+        )])
     })
 }
 
@@ -284,14 +387,15 @@ fn read_bulk(
     for (i, raw) in lines.iter().enumerate() {
         let line_no = first_line + i as u32 + 1;
         if raw.len() > MAX_LINE_CHARS {
-            lexer.issues.push(ReadIssue {
-                source: Source {
+            lexer.issues.push(ReadIssue::new(
+                ErrorClass::Resource,
+                Source {
                     file: file.clone(),
                     line: line_no,
                 },
-                card: None,
-                message: format!("line of {} characters; the limit is {MAX_LINE_CHARS}", raw.len()),
-            });
+                None,
+                format!("line of {} characters; the limit is {MAX_LINE_CHARS}", raw.len()),
+            ));
             continue;
         }
         let t = raw.split('$').next().unwrap_or("").trim();
@@ -310,20 +414,21 @@ fn read_bulk(
             let inc = path.parent().unwrap_or(Path::new(".")).join(name);
             let canon = canonical(&inc);
             if stack.contains(&canon) {
-                lexer.issues.push(ReadIssue {
-                    source: src,
-                    card: Some("INCLUDE".into()),
-                    message: format!(
+                lexer.issues.push(ReadIssue::new(
+                    ErrorClass::Include,
+                    src,
+                    Some("INCLUDE".into()),
+                    format!(
                         "include cycle: {} is already being read; remove the circular INCLUDE",
                         inc.display()
                     ),
-                });
+                ));
                 continue;
             }
             match read_text(&inc, &src) {
                 Ok(text) => {
                     let inc_file: Arc<str> = Arc::from(inc.display().to_string());
-                    let inc_lines: Vec<&str> = text.lines().collect();
+                    let inc_lines = guard_lines(&text, 0, &inc_file, &mut lexer.issues);
                     stack.push(canon);
                     let mut inc_ended = false;
                     deck.cards.append(&mut lexer.cards);

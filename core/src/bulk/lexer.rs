@@ -4,6 +4,7 @@
 
 use super::number::parse_field;
 use crate::card::{Card, Field};
+use crate::error::ErrorClass;
 use crate::source::Source;
 
 /// A problem found while reading, with its location.
@@ -15,6 +16,20 @@ pub struct ReadIssue {
     pub card: Option<String>,
     /// What is wrong and what to do.
     pub message: String,
+    /// The kind of problem (stable, for tests and tools).
+    pub class: ErrorClass,
+}
+
+impl ReadIssue {
+    /// A located problem of a class.
+    pub fn new(class: ErrorClass, source: Source, card: Option<String>, message: impl Into<String>) -> Self {
+        ReadIssue {
+            source,
+            card,
+            message: message.into(),
+            class,
+        }
+    }
 }
 
 impl std::fmt::Display for ReadIssue {
@@ -31,16 +46,26 @@ struct Line {
     head: String,
     data: Vec<String>,
     large: bool,
+    /// The continuation marker in field 10 (small or large field), if any.
+    marker: Option<String>,
 }
 
 fn expand_tabs(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
+    // Only the first 80 columns hold fields: stop there, so that a line of a million tabs
+    // costs no more than a short one.
+    let mut out = String::with_capacity(s.len().min(96));
+    let mut col = 0usize;
     for ch in s.chars() {
+        if col >= 96 {
+            break;
+        }
         if ch == '\t' {
-            let n = 8 - out.chars().count() % 8;
+            let n = 8 - col % 8;
             out.extend(std::iter::repeat_n(' ', n));
+            col += n;
         } else {
             out.push(ch);
+            col += 1;
         }
     }
     out
@@ -61,8 +86,14 @@ fn split_line(raw: &str) -> Line {
         let head = parts.next().unwrap_or_default();
         let large = head.ends_with('*') || head.starts_with('*');
         let per = if large { 4 } else { 8 };
-        let data: Vec<String> = parts.take(per).collect();
-        return Line { head, data, large };
+        let data: Vec<String> = parts.by_ref().take(per).collect();
+        let marker = parts.next().filter(|m| m.starts_with(['+', '*']));
+        return Line {
+            head,
+            data,
+            large,
+            marker,
+        };
     }
     let line = expand_tabs(line);
     let head = columns(&line, 0, 8);
@@ -74,7 +105,24 @@ fn split_line(raw: &str) -> Line {
     } else {
         (0..8).map(|k| columns(&line, 8 + 8 * k, 8)).collect()
     };
-    Line { head, data, large }
+    let marker = Some(columns(&line, 72, 8)).filter(|m| m.starts_with(['+', '*']) && m.len() > 1);
+    Line {
+        head,
+        data,
+        large,
+        marker,
+    }
+}
+
+/// A card's name with its id when field 1 is an integer (`GRID 7`), for messages.
+fn card_label(name: &str, first: Option<&str>) -> String {
+    match first
+        .map(str::trim)
+        .filter(|f| !f.is_empty() && f.bytes().all(|b| b.is_ascii_digit() || b == b'-'))
+    {
+        Some(id) => format!("{name} {id}"),
+        None => name.to_string(),
+    }
 }
 
 /// Whether a line is a continuation of the previous card.
@@ -87,6 +135,8 @@ struct Pending {
     name: String,
     fields: Vec<(String, u32)>,
     source: Source,
+    /// The continuation marker that the last line ended with.
+    marker: Option<(String, u32)>,
 }
 
 /// Turns bulk-data lines into cards, collecting problems.
@@ -126,13 +176,16 @@ impl CardLexer {
         };
         if is_continuation(&l.head) {
             match self.pending.as_mut() {
-                Some(p) => p.fields.extend(l.data.into_iter().map(|d| (d, line_no))),
-                None => self.issues.push(ReadIssue {
-                    source: src,
-                    card: None,
-                    message: "a continuation line with no card before it; start the card with its name in field 1"
-                        .into(),
-                }),
+                Some(p) => {
+                    p.fields.extend(l.data.into_iter().map(|d| (d, line_no)));
+                    p.marker = l.marker.map(|m| (m, line_no));
+                }
+                None => self.issues.push(ReadIssue::new(
+                    ErrorClass::Syntax,
+                    src,
+                    None,
+                    "a continuation line with no card before it; start the card with its name in field 1",
+                )),
             }
             return;
         }
@@ -141,11 +194,13 @@ impl CardLexer {
         if !name.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
             || !name.chars().all(|c| c.is_ascii_alphanumeric())
         {
-            self.issues.push(ReadIssue {
-                source: src,
-                card: None,
-                message: format!("'{}' is not a card name (field 1 must start with a letter)", l.head),
-            });
+            let shown: String = l.head.chars().map(|c| if c.is_control() { '?' } else { c }).collect();
+            self.issues.push(ReadIssue::new(
+                ErrorClass::Syntax,
+                src,
+                None,
+                format!("'{shown}' is not a card name (field 1 must start with a letter)"),
+            ));
             return;
         }
         let _ = l.large;
@@ -153,6 +208,7 @@ impl CardLexer {
             name,
             fields: l.data.into_iter().map(|d| (d, line_no)).collect(),
             source: src,
+            marker: l.marker.map(|m| (m, line_no)),
         });
     }
 
@@ -161,19 +217,36 @@ impl CardLexer {
         let Some(p) = self.pending.take() else { return };
         let mut fields = Vec::with_capacity(p.fields.len());
         let mut ok = true;
+        if let Some((marker, line)) = &p.marker {
+            // Field 10 promises a continuation that never came: the card was cut short.
+            ok = false;
+            self.issues.push(ReadIssue::new(
+                ErrorClass::Syntax,
+                Source {
+                    file: self.file.clone(),
+                    line: *line,
+                },
+                Some(p.name.clone()),
+                format!(
+                    "{} ends with the continuation marker '{marker}' but no continuation line follows (a truncated card?); add the continuation or remove the marker",
+                    card_label(&p.name, p.fields.first().map(|f| f.0.as_str()))
+                ),
+            ));
+        }
         for (i, (text, line)) in p.fields.iter().enumerate() {
             match parse_field(text) {
                 Ok(f) => fields.push(f),
                 Err(m) => {
                     ok = false;
-                    self.issues.push(ReadIssue {
-                        source: Source {
+                    self.issues.push(ReadIssue::new(
+                        ErrorClass::Number,
+                        Source {
                             file: self.file.clone(),
                             line: *line,
                         },
-                        card: Some(p.name.clone()),
-                        message: format!("field {}: {m}", i + 1),
-                    });
+                        Some(p.name.clone()),
+                        format!("field {}: {m}", i + 1),
+                    ));
                 }
             }
         }

@@ -10,6 +10,15 @@ pub fn parse_field(text: &str) -> Result<Field, String> {
         return Ok(Field::Blank);
     }
     let first = t.as_bytes()[0];
+    let up = t.to_ascii_uppercase();
+    if matches!(
+        up.trim_start_matches(['+', '-']),
+        "NAN" | "INF" | "INFINITY" | "NAN.0" | "INF." | "INF.0"
+    ) {
+        return Err(format!(
+            "'{t}' is not a finite number (NaN and infinity are not allowed)"
+        ));
+    }
     if first.is_ascii_alphabetic() {
         if t.chars().all(|c| c.is_ascii_alphanumeric() || "_-.+*()/=".contains(c)) {
             return Ok(Field::Str(t.to_ascii_uppercase()));
@@ -50,6 +59,11 @@ pub fn parse_real(t: &str) -> Result<f64, String> {
     } else {
         format!("{sign}{rest}")
     };
+    if normalised.contains("NAN") || normalised.contains("INF") {
+        return Err(format!(
+            "'{t}' is not a finite number (NaN and infinity are not allowed)"
+        ));
+    }
     let v: f64 = normalised
         .parse()
         .map_err(|_| format!("'{t}' is not a valid real number"))?;

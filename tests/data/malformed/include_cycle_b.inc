@@ -1,0 +1,1 @@
+INCLUDE 'include_cycle_a.bdf'

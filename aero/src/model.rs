@@ -56,10 +56,32 @@ pub trait AeroModel: Send + Sync + std::fmt::Debug {
         None
     }
 
-    /// Box forces per unit dynamic pressure per radian of box angle of attack.
+    /// Box forces per unit dynamic pressure per radian of box angle of attack. The memory of
+    /// the dense matrices ([`force_matrix_bytes`]) is checked first
+    /// ([`wingdiv_core::memory::check`]).
     fn force_matrix(&self, lattice: &Lattice, flow: &Flow) -> Result<DMatrix<f64>, AeroError> {
+        check_memory(lattice.len(), None)?;
         forces_from_aic(lattice, &self.aic(lattice, flow)?)
     }
+}
+
+/// Bytes the dense aerodynamic matrices of `n_boxes` boxes take at their peak: the influence
+/// matrix, its LU copy, the inverse (faer's, then nalgebra's) and the force matrix, each
+/// `n x n` f64 (five of them).
+pub fn force_matrix_bytes(n_boxes: usize) -> u64 {
+    wingdiv_core::memory::dense_f64(n_boxes, n_boxes).saturating_mul(5)
+}
+
+/// Check that the dense matrices of `n_boxes` boxes fit `budget` (`None`: the process budget,
+/// [`wingdiv_core::memory::check`]); the error states the estimate.
+pub fn check_memory(n_boxes: usize, budget: Option<&wingdiv_core::memory::Budget>) -> Result<(), AeroError> {
+    let what = || format!("the influence matrix of {n_boxes} boxes (with its LU, inverse and force matrix)");
+    let bytes = force_matrix_bytes(n_boxes);
+    match budget {
+        Some(b) => b.check(what, bytes),
+        None => wingdiv_core::memory::check(what, bytes),
+    }
+    .map_err(AeroError::Memory)
 }
 
 /// `Q = 2 diag(w) (-A^-1)` with `w_j` the lift width of box `j`; an error naming the boxes
@@ -105,4 +127,47 @@ pub fn forces_from_aic(lattice: &Lattice, a: &DMatrix<f64>) -> Result<DMatrix<f6
         q.row_mut(j).iter_mut().for_each(|v| *v *= w);
     }
     Ok(q)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An influence matrix with two nearly equal rows (boxes 3 and 4 see the same normal
+    /// wash): its condition estimate exceeds 1e12 and the error names those two boxes first.
+    #[test]
+    fn an_ill_conditioned_matrix_names_its_boxes() {
+        use crate::geometry::{Planform, Spacing};
+        let pf = Planform {
+            name: "wing".into(),
+            root_le: Vector3::new(0.0, 0.0, 0.0),
+            root_chord: 10.0,
+            tip_le: Vector3::new(0.0, 40.0, 0.0),
+            tip_chord: 10.0,
+            span_edges: Spacing::Uniform.fractions(4),
+            chord_edges: Spacing::Uniform.fractions(2),
+            first_id: 1,
+        };
+        let lattice = Lattice::new(vec![pf.surface().unwrap_or_else(|e| panic!("{e}"))]);
+        let n = lattice.len();
+        assert!(n > 5);
+        let mut a = DMatrix::<f64>::identity(n, n);
+        a[(3, 4)] = 1.0;
+        a[(4, 3)] = 1.0;
+        a[(4, 4)] = 1.0 + 1e-14;
+        match forces_from_aic(&lattice, &a) {
+            Err(AeroError::IllConditioned { condition, boxes }) => {
+                assert!(condition > 1e12, "{condition}");
+                let ids = [lattice.boxes[3].id, lattice.boxes[4].id];
+                assert!(
+                    ids.contains(&boxes[0]) && ids.contains(&boxes[1]),
+                    "{boxes:?} vs {ids:?}"
+                );
+            }
+            other => panic!("expected an ill-conditioned matrix, got {other:?}"),
+        }
+        let q = forces_from_aic(&lattice, &DMatrix::identity(n, n));
+        assert!(q.is_ok());
+        assert!(check_memory(n, Some(&wingdiv_core::memory::Budget::new(64))).is_err());
+    }
 }

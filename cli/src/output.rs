@@ -3,7 +3,7 @@
 use anyhow::{Context, Result};
 use serde_json::{Value, json};
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use wingdiv_core::bulk::LoadedDeck;
 use wingdiv_core::{Displacements, Dof};
 use wingdiv_core::{DofRef, Field, MassKind, Modes, Structure};
@@ -91,13 +91,15 @@ fn disp_json(u: &Displacements) -> Vec<Value> {
         .collect()
 }
 
-/// `{"modes": [{"mode", "frequency_hz", "eigenvalue", "residual", "shape"}]}`.
+/// `{"modes": [{"mode", "frequency_hz", "eigenvalue", "residual", "converged", "shape"}]}`
+/// (`converged`: the residual passes `wingdiv_core::modes::RESIDUAL_LIMIT`).
 pub fn modes_json(m: &Modes) -> Value {
     json!({"modes": (0..m.frequencies_hz.len()).map(|i| json!({
         "mode": i + 1,
         "frequency_hz": m.frequencies_hz[i],
         "eigenvalue": m.eigenvalues[i],
         "residual": m.residuals[i],
+        "converged": m.converged.get(i).copied().unwrap_or(false),
         "shape": disp_json(&m.shapes[i]),
     })).collect::<Vec<_>>()})
 }
@@ -162,4 +164,174 @@ pub fn eigrl_nd(l: &LoadedDeck, method: Option<u32>) -> Option<usize> {
             Field::Int(n) if *n > 0 => Some(*n as usize),
             _ => None,
         })
+}
+
+/// The lock file of an output directory (see [`DirLock`]).
+pub const LOCK_FILE: &str = ".wingdiv.lock";
+
+/// An exclusive lock on an output directory, held while a study writes into it: the file
+/// `DIR/.wingdiv.lock`, holding the owner's pid, with an exclusive advisory lock (`flock`) on
+/// it. The operating system drops the advisory lock when the process ends in any way (also
+/// `kill -9`), so a lock left by a dead process is stale by construction and is taken over;
+/// the pid in the file only names the holder in the message. Released (file removed) on drop.
+#[derive(Debug)]
+pub struct DirLock {
+    path: PathBuf,
+    file: Option<std::fs::File>,
+}
+
+impl DirLock {
+    /// Take the lock of `dir` (which must exist), or fail with a message naming the directory
+    /// and the pid of the study holding it.
+    pub fn acquire(dir: &Path) -> Result<DirLock> {
+        #[cfg(unix)]
+        use std::os::unix::fs::MetadataExt;
+        let path = dir.join(LOCK_FILE);
+        for _ in 0..20 {
+            let file = std::fs::OpenOptions::new()
+                .read(true)
+                .write(true)
+                .create(true)
+                .truncate(false)
+                .open(&path)
+                .with_context(|| format!("creating the lock file {}", path.display()))?;
+            match file.try_lock() {
+                Ok(()) => {}
+                Err(std::fs::TryLockError::WouldBlock) => {
+                    let holder = std::fs::read_to_string(&path).unwrap_or_default();
+                    let holder = holder.trim();
+                    let who = if holder.is_empty() {
+                        "another wingdiv process".to_string()
+                    } else {
+                        format!("wingdiv process {holder}")
+                    };
+                    anyhow::bail!(
+                        "{}: the output directory is in use by {who} (lock file {}); wait for that study to \
+                         finish, or write this one elsewhere with --out DIR",
+                        dir.display(),
+                        path.display()
+                    );
+                }
+                Err(std::fs::TryLockError::Error(e)) => {
+                    return Err(e).with_context(|| format!("locking {}", path.display()));
+                }
+            }
+            // The file may have been removed (released) by its previous holder between our open
+            // and our lock: then we hold a lock on a deleted file; start again.
+            #[cfg(unix)]
+            let same = match (file.metadata(), std::fs::metadata(&path)) {
+                (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+                _ => false,
+            };
+            #[cfg(not(unix))]
+            let same = path.exists();
+            if !same {
+                continue;
+            }
+            let mut f = &file;
+            f.set_len(0)
+                .and_then(|()| writeln!(f, "{}", std::process::id()))
+                .and_then(|()| f.sync_all())
+                .with_context(|| format!("writing the lock file {}", path.display()))?;
+            return Ok(DirLock { path, file: Some(file) });
+        }
+        anyhow::bail!(
+            "{}: could not take the lock file (it keeps being replaced)",
+            path.display()
+        )
+    }
+
+    /// Remove the lock file and drop the lock.
+    pub fn release(&mut self) {
+        if let Some(file) = self.file.take() {
+            let _ = std::fs::remove_file(&self.path);
+            drop(file);
+        }
+    }
+}
+
+impl Drop for DirLock {
+    fn drop(&mut self) {
+        self.release();
+    }
+}
+
+/// Whether process `pid` runs (from `/proc`; where there is no `/proc`, every pid is taken
+/// to run, so nothing is removed for it).
+pub fn pid_alive(pid: u32) -> bool {
+    if !Path::new("/proc/self").exists() {
+        return true;
+    }
+    Path::new("/proc").join(pid.to_string()).exists()
+}
+
+/// The writer's pid in a temporary output's name: `.NAME.tmp-PID[.EXT]` (wingdiv_viz) or
+/// `.NAME.tmpPID` ([`write_atomic_with`]); `None` for any other name.
+pub fn temp_owner(name: &str) -> Option<u32> {
+    if !name.starts_with('.') {
+        return None;
+    }
+    let at = name.rfind(".tmp")?;
+    let rest = &name[at + 4..];
+    let rest = rest.strip_prefix('-').unwrap_or(rest);
+    let digits: String = rest.chars().take_while(|c| c.is_ascii_digit()).collect();
+    let tail = &rest[digits.len()..];
+    if digits.is_empty() || !(tail.is_empty() || (tail.starts_with('.') && !tail[1..].contains('.'))) {
+        return None;
+    }
+    digits.parse().ok()
+}
+
+/// The temporary outputs in `dir` left by processes that no longer run (a study killed
+/// outright), sorted by name.
+pub fn stale_temps(dir: &Path) -> Vec<PathBuf> {
+    let own = std::process::id();
+    let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .filter(|e| e.file_type().is_ok_and(|t| t.is_file()))
+                .filter_map(|e| {
+                    let name = e.file_name().to_string_lossy().into_owned();
+                    let pid = temp_owner(&name)?;
+                    (pid != own && !pid_alive(pid)).then(|| e.path())
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    out.sort();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn temp_names_give_their_writer() {
+        assert_eq!(temp_owner(".study.tmp-123.mcap"), Some(123));
+        assert_eq!(temp_owner(".results.tmp-7.csv"), Some(7));
+        assert_eq!(temp_owner(".report.tmp-42"), Some(42));
+        assert_eq!(temp_owner(".0001-x.bdf.tmp99"), Some(99));
+        assert_eq!(temp_owner("results.csv"), None);
+        assert_eq!(temp_owner(".wingdiv.lock"), None);
+        assert_eq!(temp_owner(".x.tmp-12a"), None);
+    }
+
+    #[test]
+    fn a_second_lock_on_a_directory_is_refused_and_release_frees_it() {
+        let dir = std::env::temp_dir().join(format!("wingdiv-lock-unit-{}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        let first = DirLock::acquire(&dir);
+        assert!(first.is_ok(), "{first:?}");
+        let second = DirLock::acquire(&dir);
+        let msg = second.err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(
+            msg.contains("in use by wingdiv process") && msg.contains(&std::process::id().to_string()),
+            "{msg}"
+        );
+        drop(first);
+        assert!(!dir.join(LOCK_FILE).exists());
+        assert!(DirLock::acquire(&dir).is_ok());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

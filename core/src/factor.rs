@@ -5,6 +5,7 @@
 //! The factor is kept and serves any number of right-hand sides.
 
 use crate::assembly::SparseSym;
+use crate::memory::{Budget, MemoryError};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
@@ -25,8 +26,11 @@ pub enum PivotProblem {
     Singular(Vec<(usize, f64)>),
     /// Negative pivots: index and pivot value.
     Negative(Vec<(usize, f64)>),
-    /// Not enough memory.
+    /// Not enough memory: an allocation failed.
     OutOfMemory,
+    /// The factor would need more memory than the budget holds (estimated from the symbolic
+    /// phase, before the numeric one allocates).
+    Memory(MemoryError),
 }
 
 /// An LDLᵀ factor of a symmetric sparse matrix.
@@ -52,7 +56,22 @@ impl Factor {
     /// Factor `a`. With `require_positive`, negative pivots are an error (a stiffness matrix
     /// must be positive definite); otherwise they are counted (a shifted matrix). A pivot
     /// below `diag / max_ratio` is always an error.
+    ///
+    /// Before the numeric phase allocates, the memory it needs (the factor's nnz(L) values from
+    /// the symbolic phase, plus its workspace) is checked against the process budget
+    /// ([`crate::memory::check`]).
     pub fn new(a: &SparseSym, max_ratio: f64, require_positive: bool) -> Result<Factor, PivotProblem> {
+        Factor::new_within(a, max_ratio, require_positive, None)
+    }
+
+    /// [`Factor::new`] with the memory checked against `budget` (`None`: the process budget,
+    /// [`crate::memory::check`]).
+    pub fn new_within(
+        a: &SparseSym,
+        max_ratio: f64,
+        require_positive: bool,
+        budget: Option<&Budget>,
+    ) -> Result<Factor, PivotProblem> {
         let n = a.n;
         if n == 0 {
             let symbolic = symbolic_of(a).map_err(|_| PivotProblem::OutOfMemory)?;
@@ -64,6 +83,21 @@ impl Factor {
             });
         }
         let symbolic = symbolic_of(a).map_err(|_| PivotProblem::OutOfMemory)?;
+        let req = symbolic.factorize_numeric_ldlt_scratch::<f64>(par(), Default::default());
+        let needed = (symbolic.len_val() as u64)
+            .saturating_mul(8)
+            .saturating_add(req.size_bytes() as u64);
+        let what = || {
+            format!(
+                "the LDL factor of the {n} x {n} stiffness matrix ({} entries in L)",
+                symbolic.len_val()
+            )
+        };
+        match budget {
+            Some(b) => b.check(what, needed),
+            None => crate::memory::check(what, needed),
+        }
+        .map_err(PivotProblem::Memory)?;
         let mut values = Vec::new();
         values
             .try_reserve_exact(symbolic.len_val())
@@ -71,7 +105,6 @@ impl Factor {
         values.resize(symbolic.len_val(), 0.0);
         let sym = SymbolicSparseColMatRef::new_checked(n, n, &a.col_ptr, None, &a.row_idx);
         let mat = SparseColMatRef::new(sym, &a.values);
-        let req = symbolic.factorize_numeric_ldlt_scratch::<f64>(par(), Default::default());
         let mut mem = MemBuffer::try_new(req).map_err(|_| PivotProblem::OutOfMemory)?;
         let res = symbolic.factorize_numeric_ldlt(
             &mut values,
@@ -226,6 +259,30 @@ mod tests {
         assert!(matches!(
             Factor::new(&a, DEFAULT_MAX_RATIO, true),
             Err(PivotProblem::Singular(_))
+        ));
+    }
+
+    /// A near-singular stiffness (a free-free chain held to ground by a spring 1e-9 of its
+    /// links'): the last pivot falls below diag / MAXRATIO and is reported with its ratio;
+    /// a budget too small for the factor is refused before the numeric phase.
+    #[test]
+    fn detects_near_singular_and_checks_memory() {
+        let mut a = tridiag(6, 2.0, -1.0);
+        a.values[0] = 1.0 + 1e-9;
+        let last = a.col_ptr[5];
+        a.values[last] = 1.0;
+        match Factor::new(&a, DEFAULT_MAX_RATIO, true) {
+            Err(PivotProblem::Singular(v)) => {
+                assert!(v.iter().all(|(_, r)| *r > DEFAULT_MAX_RATIO), "{v:?}");
+                assert!(!v.is_empty() && v.len() < 6, "{v:?}");
+            }
+            other => panic!("expected a near-singular pivot, got {other:?}"),
+        }
+        let ok = tridiag(6, 2.0, -1.0);
+        let tiny = crate::memory::Budget::new(8);
+        assert!(matches!(
+            Factor::new_within(&ok, DEFAULT_MAX_RATIO, true, Some(&tiny)),
+            Err(PivotProblem::Memory(_))
         ));
     }
 

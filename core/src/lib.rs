@@ -13,6 +13,7 @@ pub mod element;
 pub mod error;
 pub mod ids;
 pub mod material;
+pub mod memory;
 pub mod model;
 pub mod source;
 

@@ -38,6 +38,11 @@ impl Default for ModeOptions {
     }
 }
 
+/// The largest relative residual of a mode reported as converged: the Ritz test stops at
+/// [`ModeOptions::tolerance`] (1e-9 by default); the true residual of a good mode is of that
+/// order, one above this limit has lost accuracy (e.g. to a near-singular factor).
+pub const RESIDUAL_LIMIT: f64 = 1e-6;
+
 /// The natural modes found, lowest first.
 #[derive(Debug, Clone)]
 pub struct Modes {
@@ -49,6 +54,9 @@ pub struct Modes {
     pub shapes: Vec<Displacements>,
     /// Relative residuals `|K x - lambda M x| / (|K x| + |lambda| |M x|)`.
     pub residuals: Vec<f64>,
+    /// Whether each mode passes its residual check (`residual <=` [`RESIDUAL_LIMIT`]): a mode
+    /// that fails it is kept, flagged here, not reported as converged.
+    pub converged: Vec<bool>,
     /// Lanczos steps taken.
     pub steps: usize,
 }
@@ -224,6 +232,7 @@ fn finish(
         frequencies_hz: vec![],
         shapes: vec![],
         residuals: vec![],
+        converged: vec![],
         steps,
     };
     let mut kx = vec![0.0; n];
@@ -246,7 +255,9 @@ fn finish(
             .sum::<f64>()
             .sqrt();
         let denom = dot(&kx, &kx).sqrt() + lam.abs() * dot(&mx, &mx).sqrt();
-        out.residuals.push(if denom > 0.0 { r / denom } else { r });
+        let residual = if denom > 0.0 { r / denom } else { r };
+        out.residuals.push(residual);
+        out.converged.push(residual.is_finite() && residual <= RESIDUAL_LIMIT);
         out.eigenvalues.push(lam);
         out.frequencies_hz
             .push(lam.max(0.0).sqrt() / (2.0 * std::f64::consts::PI));

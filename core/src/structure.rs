@@ -143,6 +143,7 @@ fn pivot_error(map: &DofMap, p: PivotProblem) -> SolveError {
         PivotProblem::Singular(v) => SolveError::Mechanism { dofs: name(v) },
         PivotProblem::Negative(v) => SolveError::Indefinite { dofs: name(v) },
         PivotProblem::OutOfMemory => SolveError::OutOfMemory { n: map.n_f() },
+        PivotProblem::Memory(e) => SolveError::Memory(e),
     }
 }
 
@@ -327,6 +328,11 @@ impl Structure {
             }
         }
         let nf = self.map.n_f();
+        let (n_out, n_in) = (outputs.len(), loads.len());
+        crate::memory::check(
+            || format!("the {n_out} x {n_in} flexibility matrix (with its {nf} x 64 solve block)"),
+            crate::memory::dense_f64(n_out, n_in).saturating_add(crate::memory::dense_f64(nf, 64.min(n_in))),
+        )?;
         let mut c = DMatrix::zeros(outputs.len(), loads.len());
         for (c0, chunk) in lg.chunks(64).enumerate() {
             let mut b = Mat::<f64>::zeros(nf, chunk.len());

@@ -13,6 +13,7 @@
 //! Every file is written to a temporary name beside its target and renamed into place, so a
 //! file is either whole or absent, also when a run is interrupted.
 
+pub mod bench_plot;
 pub mod mcap_sink;
 pub mod plots;
 pub mod progress;
@@ -219,15 +220,19 @@ pub(crate) fn temp_path(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
-/// Move a finished temporary file into place (removing it if that fails).
+/// Move a finished temporary file into place (removing it if that fails). Its data reach
+/// the disk first (fsync), so after a crash the target is the old file or the whole new one.
 pub(crate) fn commit_temp(tmp: &Path, path: &Path) -> Result<(), VizError> {
-    std::fs::rename(tmp, path).map_err(|source| {
-        let _ = std::fs::remove_file(tmp);
-        VizError::Io {
-            path: path.to_path_buf(),
-            source,
-        }
-    })
+    std::fs::File::open(tmp)
+        .and_then(|f| f.sync_all())
+        .and_then(|()| std::fs::rename(tmp, path))
+        .map_err(|source| {
+            let _ = std::fs::remove_file(tmp);
+            VizError::Io {
+                path: path.to_path_buf(),
+                source,
+            }
+        })
 }
 
 /// Write `bytes` to `path` atomically: a temporary file beside it, then a rename.

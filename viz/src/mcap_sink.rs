@@ -52,6 +52,14 @@ pub const TOPIC_LOG: &str = "/log";
 pub const FORMAT_VERSION: u32 = 1;
 /// The MCAP profile string in the header.
 pub const PROFILE: &str = "wingdiv";
+/// Name of the metadata record that identifies the study ([`METADATA_FINGERPRINT`]).
+pub const METADATA_STUDY: &str = "wingdiv.study";
+/// Key of the study fingerprint in the [`METADATA_STUDY`] record
+/// (`wingdiv_aero::study::Study::fingerprint`).
+pub const METADATA_FINGERPRINT: &str = "fingerprint";
+/// How often a recording closes its chunk and flushes it to the file (see
+/// [`McapObserver::flush_every`]).
+pub const FLUSH_INTERVAL: std::time::Duration = std::time::Duration::from_millis(200);
 
 /// `/study`: what the study is (the fields of [`StudyInfo`]), and which program wrote it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -130,6 +138,31 @@ pub struct ModeMessage {
     /// Box angles of attack (rad), largest +1, box order.
     pub box_angles: Vec<f64>,
     /// Translations of the model's nodes (basic axes), node order.
+    pub translations: Vec<[f64; 3]>,
+    /// Lift of each box at q_D for this mode (`q_D · A · α`, model force unit), box order.
+    #[serde(default)]
+    pub box_forces: Vec<f64>,
+    /// Whether the study stores the mode in results.json (`[output] modes = true`); false when
+    /// it was computed for the recordings only. Recordings without the key stored it.
+    #[serde(default = "stored_default")]
+    pub stored: bool,
+    /// The structure's lowest natural modes (`[output] natural_modes = N`), lowest first.
+    #[serde(default)]
+    pub natural_modes: Vec<NaturalModeMessage>,
+}
+
+fn stored_default() -> bool {
+    true
+}
+
+/// One natural mode of a case's structure, on the nodes of a [`ModelMessage`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NaturalModeMessage {
+    /// Frequency (Hz).
+    pub frequency_hz: f64,
+    /// Eigenvalue ω² ((rad/s)²).
+    pub eigenvalue: f64,
+    /// Translations of the model's nodes (basic axes, largest 1), node order.
     pub translations: Vec<[f64; 3]>,
 }
 
@@ -420,8 +453,11 @@ pub fn schemas() -> Vec<(&'static str, &'static str, Value)> {
     let root = sub(json!({
         "q": num, "kind": {"type": "string", "enum": ["divergence", "negative", "complex"]}, "imag": num
     }));
+    let natural = sub(json!({"frequency_hz": num, "eigenvalue": num, "translations": vec3s}));
     let mode = sub(json!({
-        "model": int, "box_angles": {"type": "array", "items": num}, "translations": vec3s
+        "model": int, "box_angles": {"type": "array", "items": num}, "translations": vec3s,
+        "box_forces": {"type": "array", "items": num}, "stored": {"type": "boolean"},
+        "natural_modes": {"type": "array", "items": natural}
     }));
     let result = obj(
         "wingdiv.CaseResult",
@@ -603,6 +639,8 @@ struct Open {
     sequences: BTreeMap<&'static str, u32>,
     models: Vec<ModelMessage>,
     last_ns: u64,
+    /// When the last chunk was closed and flushed to the file.
+    last_flush: std::time::Instant,
 }
 
 enum State {
@@ -618,6 +656,8 @@ enum State {
 pub struct McapObserver {
     path: PathBuf,
     compression: Option<Compression>,
+    metadata: Vec<(String, BTreeMap<String, String>)>,
+    flush_every: Option<std::time::Duration>,
     state: State,
     outcome: McapOutcome,
 }
@@ -653,9 +693,28 @@ impl McapObserver {
         McapObserver {
             path: path.into(),
             compression,
+            metadata: Vec::new(),
+            flush_every: Some(FLUSH_INTERVAL),
             state: State::Waiting,
             outcome: Arc::new(Mutex::new(None)),
         }
+    }
+
+    /// Also write an MCAP metadata record `name` (outside the channels and their schemas),
+    /// right after the channels: e.g. [`METADATA_STUDY`] with the study's fingerprint, which
+    /// `wingdiv study --resume` checks.
+    pub fn with_metadata(mut self, name: impl Into<String>, entries: BTreeMap<String, String>) -> McapObserver {
+        self.metadata.push((name.into(), entries));
+        self
+    }
+
+    /// Close the current chunk and flush it to the file after a case when `every` has passed
+    /// since the last flush (default [`FLUSH_INTERVAL`]; `None`: only at the end), so a run
+    /// killed outright (SIGKILL, power loss of the process) leaves a temporary recording whose
+    /// complete chunks [`salvage`] recovers.
+    pub fn flush_every(mut self, every: Option<std::time::Duration>) -> McapObserver {
+        self.flush_every = every;
+        self
     }
 
     /// A handle to the outcome.
@@ -706,6 +765,14 @@ impl McapObserver {
                 .map_err(|e| io_error(&tmp, e))?;
             channels.insert(topic, cid);
         }
+        for (name, entries) in &self.metadata {
+            writer
+                .write_metadata(&mcap::records::Metadata {
+                    name: name.clone(),
+                    metadata: entries.clone(),
+                })
+                .map_err(|e| io_error(&tmp, e))?;
+        }
         Ok(Box::new(Open {
             writer,
             tmp,
@@ -713,6 +780,7 @@ impl McapObserver {
             sequences: BTreeMap::new(),
             models: Vec::new(),
             last_ns: 0,
+            last_flush: std::time::Instant::now(),
         }))
     }
 
@@ -727,7 +795,13 @@ impl McapObserver {
         let t = now_ns().max(o.last_ns);
         o.last_ns = t;
         match e {
-            Event::StudyStarted(info) => o.write(TOPIC_STUDY, None, t, &StudyMessage::from_info(info))?,
+            Event::StudyStarted(info) => {
+                o.write(TOPIC_STUDY, None, t, &StudyMessage::from_info(info))?;
+                // The study message reaches the file at once: even a run killed outright leaves
+                // a recording that says which study it is.
+                o.writer.flush().map_err(|e| io_error(&o.tmp, e))?;
+                o.last_flush = std::time::Instant::now();
+            }
             Event::CaseFinished(r) => {
                 let seq = u32::try_from(r.index).ok();
                 let mode = match &r.mode {
@@ -756,6 +830,10 @@ impl McapObserver {
                     error: r.error.clone(),
                 };
                 o.write(TOPIC_CASE_RESULT, seq, t, &msg)?;
+                if self.flush_every.is_some_and(|d| o.last_flush.elapsed() >= d) {
+                    o.writer.flush().map_err(|e| io_error(&o.tmp, e))?;
+                    o.last_flush = std::time::Instant::now();
+                }
             }
             Event::Log(text) | Event::Warning(text) => {
                 let level = if matches!(e, Event::Warning(_)) {
@@ -845,6 +923,17 @@ impl Open {
             model: id,
             box_angles: m.box_angles.clone(),
             translations: m.grids.iter().map(|g| g.t).collect(),
+            box_forces: m.box_forces.clone(),
+            stored: m.stored,
+            natural_modes: m
+                .natural_modes
+                .iter()
+                .map(|n| NaturalModeMessage {
+                    frequency_hz: n.frequency_hz,
+                    eigenvalue: n.eigenvalue,
+                    translations: n.translations.clone(),
+                })
+                .collect(),
         })
     }
 
@@ -854,10 +943,12 @@ impl Open {
         let done = self.writer.finish().map_err(|e| io_error(&tmp, e));
         let flushed = done.and_then(|_| {
             let mut w = self.writer.into_inner();
-            std::io::Write::flush(&mut w).map_err(|source| VizError::Io {
-                path: tmp.clone(),
-                source,
-            })
+            std::io::Write::flush(&mut w)
+                .and_then(|()| w.get_ref().sync_all())
+                .map_err(|source| VizError::Io {
+                    path: tmp.clone(),
+                    source,
+                })
         });
         if let Err(e) = flushed {
             let _ = std::fs::remove_file(&tmp);
@@ -890,4 +981,95 @@ impl Drop for McapObserver {
             self.set_outcome(r);
         }
     }
+}
+
+/// What [`salvage`] recovered from a recording.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Salvaged {
+    /// Messages recovered (and copied).
+    pub messages: usize,
+    /// Whether the source was a whole recording (a summary section and a footer).
+    pub complete: bool,
+    /// Why reading stopped before the end, when it did (the truncated or damaged record).
+    pub stopped: Option<String>,
+    /// The metadata records, by name.
+    pub metadata: BTreeMap<String, BTreeMap<String, String>>,
+}
+
+/// Recover what a recording holds into a whole, indexed recording at `dst` (written to a
+/// temporary name and renamed): every message of every complete chunk, in order, with the
+/// metadata records. A whole recording comes out with the same messages; a recording cut
+/// off by a killed run (`kill -9`: its temporary `.study.tmp-PID.mcap` is left with no
+/// summary, the last chunk possibly half-written) comes out with every chunk that reached
+/// the file before the kill ([`McapObserver`] closes and flushes one after a case once
+/// [`FLUSH_INTERVAL`] has passed); the rest is lost. Fails only when `src` cannot be read or does not
+/// start as an MCAP file.
+pub fn salvage(src: &Path, dst: &Path) -> Result<Salvaged, VizError> {
+    let bytes = std::fs::read(src).map_err(|source| VizError::Io {
+        path: src.to_path_buf(),
+        source,
+    })?;
+    let lenient = mcap::read::Options::IgnoreEndMagic;
+    let mut out = Salvaged {
+        complete: matches!(mcap::read::Summary::read(&bytes), Ok(Some(_))),
+        ..Salvaged::default()
+    };
+    let records = mcap::read::LinearReader::new_with_options(&bytes, lenient.into()).map_err(|e| io_error(src, e))?;
+    for r in records {
+        match r {
+            Ok(mcap::records::Record::Metadata(m)) => {
+                out.metadata.insert(m.name, m.metadata);
+            }
+            Ok(_) => {}
+            Err(_) => break,
+        }
+    }
+    let tmp = temp_path(dst);
+    let result = (|| -> Result<(), VizError> {
+        let file = File::create(&tmp).map_err(|source| VizError::Io {
+            path: tmp.clone(),
+            source,
+        })?;
+        let mut writer = mcap::WriteOptions::new()
+            .compression(Some(Compression::Zstd))
+            .profile(PROFILE)
+            .library(format!("wingdiv {} (mcap 0.25, salvaged)", env!("CARGO_PKG_VERSION")))
+            .create(BufWriter::new(file))
+            .map_err(|e| io_error(&tmp, e))?;
+        for (name, entries) in &out.metadata {
+            writer
+                .write_metadata(&mcap::records::Metadata {
+                    name: name.clone(),
+                    metadata: entries.clone(),
+                })
+                .map_err(|e| io_error(&tmp, e))?;
+        }
+        let stream = mcap::MessageStream::new_with_options(&bytes, lenient.into()).map_err(|e| io_error(src, e))?;
+        for m in stream {
+            match m {
+                Ok(m) => {
+                    writer.write(&m).map_err(|e| io_error(&tmp, e))?;
+                    out.messages += 1;
+                }
+                Err(e) => {
+                    out.stopped = Some(e.to_string());
+                    break;
+                }
+            }
+        }
+        writer.finish().map_err(|e| io_error(&tmp, e))?;
+        let mut w = writer.into_inner();
+        std::io::Write::flush(&mut w)
+            .and_then(|()| w.get_ref().sync_all())
+            .map_err(|source| VizError::Io {
+                path: tmp.clone(),
+                source,
+            })
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    commit_temp(&tmp, dst)?;
+    Ok(out)
 }

@@ -22,9 +22,9 @@ pub mod source;
 pub mod stick;
 pub mod values;
 
-pub use case::{case_model, case_system, run_case};
+pub use case::{case_model, case_system, computes_modes, run_case};
 pub use expand::{CaseSpec, Layup};
-pub use runner::{RunOptions, fill_ratios, run};
+pub use runner::{RunOptions, fill_ratios, resume, run};
 pub use source::{ModelSource, ThesisParams};
 pub use stick::StickWing;
 
@@ -63,6 +63,8 @@ pub struct Study {
     pub roots: usize,
     /// Store each divergence mode.
     pub modes: bool,
+    /// Lowest natural modes computed per distinct structure for the recordings (0: none).
+    pub natural_modes: usize,
     /// Write every case as a deck into `<dir>/bdf`.
     pub export_bdf: bool,
     /// Pascals per model pressure unit.
@@ -243,6 +245,7 @@ impl Study {
             aero_settings,
             roots: *f.output.roots.get_ref() as usize,
             modes: f.output.modes,
+            natural_modes: (*f.output.natural_modes.get_ref()).max(0) as usize,
             export_bdf: f.output.export_bdf,
             pa_per_pressure: pa,
             density_slug_ft3: f.flight.density.get_ref()
@@ -255,6 +258,54 @@ impl Study {
     /// The output directory.
     pub fn output_dir(&self) -> PathBuf {
         PathBuf::from(&self.info.output_dir)
+    }
+
+    /// A fingerprint of everything that decides the study's results (the model source, every
+    /// case definition, the aero settings, roots, modes and units), as 16 hex digits: two
+    /// studies with the same fingerprint give the same results. The output directory, the
+    /// sinks, the name and the description do not enter it. `wingdiv study --resume` checks
+    /// it against the recording's before reusing its cases.
+    pub fn fingerprint(&self) -> String {
+        let source = match &self.source {
+            ModelSource::Deck {
+                model, spc, lattice, ..
+            } => {
+                // The deck as written back (no file paths or line numbers, so the study may be
+                // resumed from another working directory).
+                let mut text = Vec::new();
+                if wingdiv_core::bulk::write_bulk(model, wingdiv_core::bulk::FieldFormat::Free, &mut text).is_err() {
+                    text = format!("{model:?}").into_bytes();
+                }
+                format!(
+                    "deck {} spc {spc:?} lattice {lattice:?}",
+                    String::from_utf8_lossy(&text)
+                )
+            }
+            other => format!("{other:?}"),
+        };
+        let mut h = Fnv64::default();
+        h.write(b"wingdiv-study-fingerprint-v1\n");
+        h.write(source.as_bytes());
+        for c in &self.cases {
+            h.write(format!("\n{c:?}").as_bytes());
+        }
+        h.write(
+            format!(
+                "\n{:?} roots {} modes {} natural {} units {} {} {} pa {:e} rho {:e} fts {:e}",
+                self.aero_settings,
+                self.roots,
+                self.modes,
+                self.natural_modes,
+                self.info.units,
+                self.info.pressure_unit,
+                self.info.speed_unit,
+                self.pa_per_pressure,
+                self.density_slug_ft3,
+                self.fts_per_speed
+            )
+            .as_bytes(),
+        );
+        format!("{:016x}", h.0)
     }
 
     /// Keep only every `n`-th case (and the θ = 0 cases they are compared with): a reduced
@@ -275,6 +326,25 @@ impl Study {
             .collect();
         s.info.n_cases = s.cases.len();
         s
+    }
+}
+
+/// 64-bit FNV-1a: a hash that is the same on every platform and Rust release (std's
+/// `DefaultHasher` is not guaranteed to be), for [`Study::fingerprint`].
+struct Fnv64(u64);
+
+impl Default for Fnv64 {
+    fn default() -> Fnv64 {
+        Fnv64(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv64 {
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.0 ^= u64::from(*b);
+            self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+        }
     }
 }
 

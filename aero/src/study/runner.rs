@@ -2,7 +2,8 @@
 //! checked before each case, events to an observer.
 //!
 //! Each case is solved start to finish on one thread with no shared state, so its numbers
-//! do not depend on the number of threads or on which thread ran it.
+//! do not depend on the number of threads or on which thread ran it, nor on which other
+//! cases run: a resumed run ([`resume`]) gives the results of an uninterrupted one.
 
 use super::case::{run_group, structure_key};
 use super::{Study, claims};
@@ -55,24 +56,52 @@ pub fn fill_ratios(results: &mut [CaseResult]) {
 /// Run every case of `study`, reporting to `observer`. Cancelled cases are absent from the
 /// summary (`cancelled` tells).
 pub fn run(study: &Study, options: &RunOptions, observer: &mut dyn Observer) -> StudySummary {
+    resume(study, options, &[], observer)
+}
+
+/// [`run`], continuing an earlier run of the same study (`wingdiv study --resume`): `done`
+/// holds the results of the cases that run finished (read from its recording). They are
+/// reported as finished, in case order, before any case runs, and their cases are not run
+/// again; the summary holds them with the new ones, so its results are those of an
+/// uninterrupted run. Results whose index is not a case of the study are ignored (the caller
+/// checks that the recording is of this study).
+pub fn resume(study: &Study, options: &RunOptions, done: &[CaseResult], observer: &mut dyn Observer) -> StudySummary {
     if let Some(n) = options.threads
         && let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build()
     {
-        return pool.install(|| run_here(study, options, observer));
+        return pool.install(|| run_here(study, options, done, observer));
     }
-    run_here(study, options, observer)
+    run_here(study, options, done, observer)
 }
 
-fn run_here(study: &Study, options: &RunOptions, observer: &mut dyn Observer) -> StudySummary {
+fn run_here(study: &Study, options: &RunOptions, done: &[CaseResult], observer: &mut dyn Observer) -> StudySummary {
     let start = std::time::Instant::now();
     observer.event(&Event::StudyStarted(&study.info));
+    // Cases finished by an earlier run: reported first, in case order, and not run again.
+    let mut reused: BTreeMap<usize, CaseResult> = BTreeMap::new();
+    for r in done {
+        if r.index < study.cases.len() {
+            reused.entry(r.index).or_insert_with(|| r.clone());
+        }
+    }
+    if !reused.is_empty() {
+        observer.event(&Event::Log(&format!(
+            "resuming: {} of {} cases finished by an earlier run, {} to run",
+            reused.len(),
+            study.cases.len(),
+            study.cases.len() - reused.len()
+        )));
+    }
+    for r in reused.values() {
+        observer.event(&Event::CaseFinished(r));
+    }
     let cancelled = |o: &RunOptions| o.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
     let obs = Mutex::new(observer);
     // Cases sharing a structure run together (in case order within the group); groups run
     // in parallel.
     let mut groups: Vec<Vec<&super::CaseSpec>> = Vec::new();
     let mut by_key: BTreeMap<String, usize> = BTreeMap::new();
-    for c in &study.cases {
+    for c in study.cases.iter().filter(|c| !reused.contains_key(&c.index)) {
         let k = structure_key(c);
         let g = *by_key.entry(k).or_insert_with(|| {
             groups.push(Vec::new());
@@ -84,6 +113,9 @@ fn run_here(study: &Study, options: &RunOptions, observer: &mut dyn Observer) ->
         .par_iter()
         .flat_map_iter(|g| {
             let mut out = Vec::with_capacity(g.len());
+            if cancelled(options) {
+                return out; // not even the group's structure is built
+            }
             run_group(study, g, &|| cancelled(options), &mut |r| {
                 if let Ok(mut o) = obs.lock() {
                     o.event(&Event::CaseFinished(&r));
@@ -94,6 +126,7 @@ fn run_here(study: &Study, options: &RunOptions, observer: &mut dyn Observer) ->
         })
         .collect();
     let observer = obs.into_inner().unwrap_or_else(|e| e.into_inner());
+    results.extend(reused.into_values());
     results.sort_by_key(|r| r.index);
     fill_ratios(&mut results);
     let failed = results.iter().filter(|r| r.error.is_some()).count();

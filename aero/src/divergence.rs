@@ -15,11 +15,122 @@
 //! eigenvalues come from a dense eigendecomposition of the small box matrix. This is the
 //! reduced problem on the aero set; it has the same roots as Nastran's `[K - q Q_s] u = 0`
 //! on the structure (`Q_s = D^T Q G`), since both say `K u = q D^T Q G u`.
+//!
+//! Large lattices: above [`DENSE_MAX_BOXES`] boxes ([`EigenMethod::Auto`]) the few roots of
+//! smallest |q| come from the Krylov-Schur iteration of [`crate::eigen`] on `M` applied as
+//! `G C D^T (Q x)` (two dense products, `M` never formed), and [`MatrixFreeSystem`] applies
+//! `M` with no dense box matrix at all: `Q x` by the influence matrix' LU, `C D^T f` by one
+//! sparse solve, `G u` by the spline rows.
 
+use crate::eigen::{Eigenpair, KrylovOptions, KrylovResult, LinearOperator, largest_eigenvalues};
 use crate::error::AeroError;
+use crate::geometry::Lattice;
 use faer::Mat;
 use nalgebra::{DMatrix, DVector};
 use wingdiv_core::Structure;
+
+/// Above this many boxes [`EigenMethod::Auto`] uses the iterative solver (a dense
+/// eigendecomposition of 1,000 boxes takes about a second; its cost grows as n^3).
+pub const DENSE_MAX_BOXES: usize = 1000;
+
+/// How the roots of the reduced problem are found.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum EigenMethod {
+    /// Dense up to [`DENSE_MAX_BOXES`] boxes, Krylov above; the environment variable
+    /// `WINGDIV_EIGEN` (`dense` or `krylov`) overrides the choice.
+    #[default]
+    Auto,
+    /// Dense eigendecomposition: every root.
+    Dense,
+    /// Krylov-Schur: the roots of smallest |q| (see [`KrylovOptions`]), at least one
+    /// divergence root when one lies among the `max_nev` of smallest |q|.
+    Krylov(KrylovOptions),
+}
+
+impl EigenMethod {
+    /// The method used for `n` boxes (`Auto` resolved).
+    pub fn resolve(&self, n: usize) -> EigenMethod {
+        match self {
+            EigenMethod::Auto => match std::env::var("WINGDIV_EIGEN").as_deref() {
+                Ok("dense") => EigenMethod::Dense,
+                Ok("krylov") => EigenMethod::Krylov(KrylovOptions::default()),
+                _ if n > DENSE_MAX_BOXES => EigenMethod::Krylov(KrylovOptions::default()),
+                _ => EigenMethod::Dense,
+            },
+            m => m.clone(),
+        }
+    }
+}
+
+/// Roots from converged eigenpairs of `M` (`q = 1 / lambda`), sorted as [`Roots`].
+pub fn roots_from_pairs(pairs: &[Eigenpair]) -> Roots {
+    let mut roots: Vec<Root> = pairs
+        .iter()
+        .filter(|p| p.re.hypot(p.im) > 0.0)
+        .map(|p| {
+            let d = p.re * p.re + p.im * p.im;
+            let real = p.im.abs() <= 1e-9 * d.sqrt();
+            let (q, qi) = (p.re / d, -p.im / d);
+            let n = p.vector_re.len();
+            let (mut imax, mut vmax) = (0, 0.0);
+            for i in 0..n {
+                let a = p.vector_re[i].hypot(p.vector_im[i]);
+                if a > vmax {
+                    vmax = a;
+                    imax = i;
+                }
+            }
+            let (pr, pi) = (p.vector_re[imax], p.vector_im[imax]);
+            let mode = (0..n)
+                .map(|i| (p.vector_re[i] * pr + p.vector_im[i] * pi) / (pr * pr + pi * pi))
+                .collect();
+            Root {
+                q,
+                imag: if real { 0.0 } else { qi },
+                kind: if !real {
+                    RootKind::Complex
+                } else if q > 0.0 {
+                    RootKind::Divergence
+                } else {
+                    RootKind::Negative
+                },
+                mode,
+                // |q M x - x| / |x| = |q| |M x - lambda x| / |x| and |q| |lambda| = 1.
+                residual: p.residual,
+            }
+        })
+        .collect();
+    sort_roots(&mut roots);
+    Roots { roots }
+}
+
+fn sort_roots(roots: &mut [Root]) {
+    roots.sort_by(|a, b| {
+        let rank = |r: &Root| match r.kind {
+            RootKind::Divergence => 0,
+            RootKind::Negative => 1,
+            RootKind::Complex => 2,
+        };
+        rank(a)
+            .cmp(&rank(b))
+            .then((a.q * a.q + a.imag * a.imag).total_cmp(&(b.q * b.q + b.imag * b.imag)))
+    });
+}
+
+/// `M x = (G C D^T) (Q x)` as two dense products.
+struct Product<'a>(&'a AeroelasticSystem);
+
+impl LinearOperator for Product<'_> {
+    fn n(&self) -> usize {
+        self.0.q_matrix.nrows()
+    }
+    fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), AeroError> {
+        let f = &self.0.q_matrix * DVector::from_column_slice(x);
+        let a = &self.0.angles_per_force * f;
+        y.copy_from_slice(a.as_slice());
+        Ok(())
+    }
+}
 
 /// What kind of root.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -158,8 +269,28 @@ impl AeroelasticSystem {
         &self.angles_per_force * &self.q_matrix
     }
 
-    /// Every root of `q M x = x`, sorted (see [`Roots`]).
+    /// The roots of `q M x = x`, sorted (see [`Roots`]): every root up to
+    /// [`DENSE_MAX_BOXES`] boxes, the few of smallest |q| above ([`EigenMethod::Auto`]).
     pub fn roots(&self) -> Result<Roots, AeroError> {
+        self.roots_with(&EigenMethod::Auto)
+    }
+
+    /// The roots by the chosen method.
+    pub fn roots_with(&self, method: &EigenMethod) -> Result<Roots, AeroError> {
+        match method.resolve(self.q_matrix.nrows()) {
+            EigenMethod::Krylov(o) => Ok(roots_from_pairs(&largest_eigenvalues(&Product(self), &o)?.pairs)),
+            _ => self.dense_roots(),
+        }
+    }
+
+    /// The Krylov-Schur roots with the iteration's statistics.
+    pub fn krylov_roots(&self, options: &KrylovOptions) -> Result<(Roots, KrylovResult), AeroError> {
+        let r = largest_eigenvalues(&Product(self), options)?;
+        Ok((roots_from_pairs(&r.pairs), r))
+    }
+
+    /// Every root by a dense eigendecomposition of `M`.
+    pub fn dense_roots(&self) -> Result<Roots, AeroError> {
         let m = self.matrix();
         let n = m.nrows();
         if n == 0 {
@@ -170,6 +301,9 @@ impl AeroelasticSystem {
                 "the aeroelastic matrix has non-finite entries".into(),
             ));
         }
+        // Memory (issue 8): the copy, complex eigenvectors and workspace, about six n x n f64.
+        let bytes = wingdiv_core::memory::dense_f64(n, n).saturating_mul(6);
+        wingdiv_core::memory::check(|| format!("the dense divergence eigenproblem of {n} boxes"), bytes)?;
         let fm = Mat::<f64>::from_fn(n, n, |i, j| m[(i, j)]);
         let eig = faer::linalg::solvers::Eigen::new_from_real(fm.as_ref())
             .map_err(|e| AeroError::Unsupported(format!("the eigen solution failed: {e:?}")))?;
@@ -235,16 +369,7 @@ impl AeroelasticSystem {
                 residual,
             });
         }
-        roots.sort_by(|a, b| {
-            let rank = |r: &Root| match r.kind {
-                RootKind::Divergence => 0,
-                RootKind::Negative => 1,
-                RootKind::Complex => 2,
-            };
-            rank(a)
-                .cmp(&rank(b))
-                .then((a.q * a.q + a.imag * a.imag).total_cmp(&(b.q * b.q + b.imag * b.imag)))
-        });
+        sort_roots(&mut roots);
         Ok(Roots { roots })
     }
 
@@ -310,5 +435,105 @@ impl AeroelasticSystem {
             forces: f.iter().copied().collect(),
             effectiveness: lf / lr,
         })
+    }
+}
+
+/// The reduced problem with no dense box matrix: `M x = G K^-1 D^T (Q x)` applied as one LU
+/// solve with the influence matrix, one sparse solve with the stiffness factor and the spline
+/// rows. Memory: the influence matrix' LU (n_box^2) and the factor, nothing else of size
+/// n_box^2 or n_box x n_dof.
+pub struct MatrixFreeSystem<'a> {
+    structure: &'a Structure,
+    /// D rows in f-set terms.
+    d_f: Vec<Vec<(usize, f64)>>,
+    /// G rows in f-set terms.
+    alpha_f: Vec<Vec<(usize, f64)>>,
+    lu: faer::linalg::solvers::PartialPivLu<f64>,
+    /// `-2 w_j`: `Q = 2 diag(w) (-A^-1)`.
+    scale: Vec<f64>,
+}
+
+impl std::fmt::Debug for MatrixFreeSystem<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "MatrixFreeSystem {{ boxes: {}, f: {} }}",
+            self.scale.len(),
+            self.structure.n_f()
+        )
+    }
+}
+
+impl<'a> MatrixFreeSystem<'a> {
+    /// Join a factored structure, the spline rows (g-set, as [`AeroelasticSystem::new`]) and
+    /// the normal-wash influence matrix `aic` of `lattice` (as [`crate::forces_from_aic`],
+    /// which it replaces: the LU is kept, no inverse is formed).
+    pub fn new(
+        structure: &'a Structure,
+        d: &Rows,
+        alpha: &Rows,
+        lattice: &Lattice,
+        aic: DMatrix<f64>,
+    ) -> Result<Self, AeroError> {
+        let n = lattice.len();
+        if d.len() != n || alpha.len() != n || aic.nrows() != n || aic.ncols() != n {
+            return Err(AeroError::Unsupported(format!(
+                "{} displacement rows, {} angle rows and a {}x{} influence matrix do not match {n} boxes",
+                d.len(),
+                alpha.len(),
+                aic.nrows(),
+                aic.ncols()
+            )));
+        }
+        let map = &structure.map;
+        let to_f = |rows: &Rows| -> Vec<Vec<(usize, f64)>> {
+            rows.iter()
+                .map(|row| {
+                    row.iter()
+                        .flat_map(|&(g, c)| map.terms(g).iter().map(move |&(f, t)| (f as usize, c * t)))
+                        .collect()
+                })
+                .collect()
+        };
+        let fa = Mat::<f64>::from_fn(n, n, |i, j| aic[(i, j)]);
+        drop(aic);
+        let lu = fa.partial_piv_lu();
+        Ok(MatrixFreeSystem {
+            structure,
+            d_f: to_f(d),
+            alpha_f: to_f(alpha),
+            lu,
+            scale: lattice.boxes.iter().map(|b| -2.0 * b.lift_width()).collect(),
+        })
+    }
+
+    /// The roots of smallest |q| by Krylov-Schur, with the iteration's statistics.
+    pub fn roots(&self, options: &KrylovOptions) -> Result<(Roots, KrylovResult), AeroError> {
+        let r = largest_eigenvalues(self, options)?;
+        Ok((roots_from_pairs(&r.pairs), r))
+    }
+}
+
+impl LinearOperator for MatrixFreeSystem<'_> {
+    fn n(&self) -> usize {
+        self.scale.len()
+    }
+    fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), AeroError> {
+        use faer::linalg::solvers::SolveCore;
+        let n = self.scale.len();
+        let mut b = Mat::<f64>::from_fn(n, 1, |i, _| x[i]);
+        self.lu.solve_in_place_with_conj(faer::Conj::No, b.as_mut());
+        let mut p = vec![0.0; self.structure.n_f()];
+        for (j, row) in self.d_f.iter().enumerate() {
+            let f = self.scale[j] * b[(j, 0)];
+            for &(k, c) in row {
+                p[k] += c * f;
+            }
+        }
+        let u = self.structure.factor().solve(&p);
+        for (yi, row) in y.iter_mut().zip(&self.alpha_f) {
+            *yi = row.iter().map(|&(k, c)| c * u[k]).sum();
+        }
+        Ok(())
     }
 }

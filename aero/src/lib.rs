@@ -9,6 +9,7 @@
 
 pub mod deck;
 pub mod divergence;
+pub mod eigen;
 pub mod error;
 pub mod flow;
 pub mod geometry;

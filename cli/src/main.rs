@@ -10,6 +10,7 @@ use wingdiv_elements as _;
 use wingdiv_plugins as _;
 
 mod aero;
+mod bench;
 mod divergence;
 mod output;
 mod replay;
@@ -50,6 +51,8 @@ enum Command {
     Divergence(divergence::DivergenceArgs),
     /// Rebuild a study's tables, figures and report from its MCAP recording (study.mcap).
     Replay(replay::ReplayArgs),
+    /// The cost of the pipeline on a ladder of sizes: times, peak memory, BENCHMARKS.md.
+    Bench(bench::BenchArgs),
 }
 
 #[derive(clap::Args, Debug)]
@@ -119,6 +122,7 @@ fn main() {
         Command::Divergence(a) => divergence::run(&a),
         Command::Study(a) => study::run_study(&a),
         Command::Replay(a) => replay::run(&a),
+        Command::Bench(a) => bench::run(&a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -1,10 +1,19 @@
 //! Sparse symmetric assembly through the DOF map: the pattern is built once, values are then
 //! filled in place for stiffness or mass.
+//!
+//! Element matrices are computed in parallel (rayon), a chunk of elements at a time, and
+//! scattered serially in element order, so the assembled values are bit-identical to a
+//! serial assembly whatever the number of threads.
 
 use crate::dofmap::DofMap;
 use crate::element::{Element, MassKind, MatrixFrame};
 use crate::model::Geometry;
 use nalgebra::{DMatrix, Matrix3};
+use rayon::prelude::*;
+
+/// Elements whose matrices are computed together before they are scattered (bounds the
+/// memory of the element matrices held at once: 4096 x 24 x 24 x 8 bytes = 19 MB for quads).
+const CHUNK: usize = 4096;
 
 /// A symmetric sparse matrix stored as its lower triangle in compressed columns, with every
 /// diagonal entry present and row indices sorted within each column.
@@ -149,48 +158,56 @@ impl Assembler {
     /// Assemble a matrix; also returns `K_fg * u0` (the load of enforced displacements) when
     /// the map has enforced values.
     pub fn assemble(&self, map: &DofMap, elements: &[Box<dyn Element>], kind: MatrixKind) -> (SparseSym, Vec<f64>) {
+        self.assemble_with(map, elements, kind, true)
+    }
+
+    /// [`Assembler::assemble`], with the element matrices computed in parallel or serially
+    /// (the result is the same to the bit: the scatter order is fixed).
+    pub fn assemble_with(
+        &self,
+        map: &DofMap,
+        elements: &[Box<dyn Element>],
+        kind: MatrixKind,
+        parallel: bool,
+    ) -> (SparseSym, Vec<f64>) {
         let mut a = self.pattern.clone();
         let mut enforced = vec![0.0; map.n_f()];
         let with_u0 = kind == MatrixKind::Stiffness && map.has_enforced();
-        let mut buf = DMatrix::zeros(0, 0);
-        for (e, dofs) in elements.iter().zip(&self.elem_dofs) {
-            let n = dofs.len();
-            buf.resize_mut(n, n, 0.0);
-            buf.fill(0.0);
-            let present = match kind {
-                MatrixKind::Stiffness => {
-                    if !e.has_stiffness() {
-                        continue;
-                    }
-                    e.stiffness(&mut buf);
-                    true
-                }
-                MatrixKind::Mass(mk) => e.mass(mk, &mut buf),
+        let pairs: Vec<(&dyn Element, &[usize])> = elements
+            .iter()
+            .zip(&self.elem_dofs)
+            .map(|(e, d)| (e.as_ref(), d.as_slice()))
+            .collect();
+        for chunk in pairs.chunks(CHUNK) {
+            let compute = |&(e, dofs): &(&dyn Element, &[usize])| self.element_matrix(e, dofs, kind);
+            let mats: Vec<Option<DMatrix<f64>>> = if parallel {
+                chunk.par_iter().map(compute).collect()
+            } else {
+                chunk.iter().map(compute).collect()
             };
-            if !present {
-                continue;
-            }
-            if e.frame() == MatrixFrame::Basic {
-                self.to_nodal_frames(dofs, &mut buf);
-            }
-            for (jl, &gj) in dofs.iter().enumerate() {
-                let tj = map.terms(gj);
-                let u0j = map.constant(gj);
-                for (il, &gi) in dofs.iter().enumerate() {
-                    let v = buf[(il, jl)];
-                    if v == 0.0 {
-                        continue;
-                    }
-                    let ti = map.terms(gi);
-                    for &(fi, ci) in ti {
-                        if with_u0 && u0j != 0.0 {
-                            enforced[fi as usize] += ci * v * u0j;
+            for ((_, dofs), buf) in chunk.iter().zip(mats) {
+                let Some(buf) = buf else {
+                    continue;
+                };
+                for (jl, &gj) in dofs.iter().enumerate() {
+                    let tj = map.terms(gj);
+                    let u0j = map.constant(gj);
+                    for (il, &gi) in dofs.iter().enumerate() {
+                        let v = buf[(il, jl)];
+                        if v == 0.0 {
+                            continue;
                         }
-                        // Only the lower triangle is stored: the full matrix entry (fi, fj)
-                        // with fi >= fj collects every element entry that maps to it.
-                        for &(fj, cj) in tj.iter().filter(|(fj, _)| fi >= *fj) {
-                            if let Some(p) = a.position(fi as usize, fj as usize) {
-                                a.values[p] += ci * cj * v;
+                        let ti = map.terms(gi);
+                        for &(fi, ci) in ti {
+                            if with_u0 && u0j != 0.0 {
+                                enforced[fi as usize] += ci * v * u0j;
+                            }
+                            // Only the lower triangle is stored: the full matrix entry (fi, fj)
+                            // with fi >= fj collects every element entry that maps to it.
+                            for &(fj, cj) in tj.iter().filter(|(fj, _)| fi >= *fj) {
+                                if let Some(p) = a.position(fi as usize, fj as usize) {
+                                    a.values[p] += ci * cj * v;
+                                }
                             }
                         }
                     }
@@ -198,6 +215,29 @@ impl Assembler {
             }
         }
         (a, enforced)
+    }
+
+    /// One element's matrix in the nodes' frames, or `None` when it has none of this kind.
+    fn element_matrix(&self, e: &dyn Element, dofs: &[usize], kind: MatrixKind) -> Option<DMatrix<f64>> {
+        let n = dofs.len();
+        let mut buf = DMatrix::zeros(n, n);
+        let present = match kind {
+            MatrixKind::Stiffness => {
+                if !e.has_stiffness() {
+                    return None;
+                }
+                e.stiffness(&mut buf);
+                true
+            }
+            MatrixKind::Mass(mk) => e.mass(mk, &mut buf),
+        };
+        if !present {
+            return None;
+        }
+        if e.frame() == MatrixFrame::Basic {
+            self.to_nodal_frames(dofs, &mut buf);
+        }
+        Some(buf)
     }
 
     /// Rotate an element matrix from basic to the nodes' displacement frames in place:

@@ -12,8 +12,14 @@ use wingdiv_core::generate::bannerman::WingDimensions;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ThesisParams {
-    /// Number of bays (1..=9).
+    /// Number of bays (1 or more).
     pub n_bays: u32,
+    /// Number of spars (2 or more; thesis 2).
+    pub n_spars: u32,
+    /// Elements per bay along the span (1 or more; thesis 1).
+    pub span_subdiv: u32,
+    /// Elements per spar-to-spar cell along the chord (1 or more; thesis 1).
+    pub chord_subdiv: u32,
     /// Spar length (in).
     pub span_in: f64,
     /// Box width perpendicular to the spars (in).
@@ -50,6 +56,9 @@ impl From<&WingDimensions> for ThesisParams {
     fn from(d: &WingDimensions) -> Self {
         ThesisParams {
             n_bays: d.n_bays,
+            n_spars: d.n_spars,
+            span_subdiv: d.span_subdiv,
+            chord_subdiv: d.chord_subdiv,
             span_in: d.span_in,
             box_width_in: d.box_width_in,
             depth_in: d.depth_in,
@@ -71,6 +80,9 @@ impl ThesisParams {
     pub fn dimensions(&self) -> WingDimensions {
         WingDimensions {
             n_bays: self.n_bays,
+            n_spars: self.n_spars,
+            span_subdiv: self.span_subdiv,
+            chord_subdiv: self.chord_subdiv,
             span_in: self.span_in,
             box_width_in: self.box_width_in,
             depth_in: self.depth_in,
@@ -177,4 +189,48 @@ impl ModelSource {
             ModelSource::Stick(s) => s.problems(),
         }
     }
+}
+
+/// A lattice laid over a refined thesis wing with a box force point on upper nodes: strips
+/// centred on every `row_step`-th span row of nodes (rows `row_step, 2 row_step, ..`), boxes
+/// whose quarter chords lie on every `col_step`-th chord column (`0, col_step, ..`), each box
+/// `col_step` node spacings long, so the thesis splines find a node under every force point.
+/// With `row_step = span_subdiv` and `col_step = (n_spars - 1) chord_subdiv` this is the
+/// thesis lattice (`study::case::thesis_lattice`). An error names a step that does not divide
+/// the rows or columns.
+pub fn refined_lattice(
+    p: &ThesisParams,
+    sweep_deg: f64,
+    row_step: u32,
+    col_step: u32,
+) -> Result<crate::geometry::Lattice, String> {
+    use crate::geometry::{Lattice, Planform, Spacing};
+    let d = p.dimensions();
+    let (rows, cols) = (d.n_rows() - 1, d.n_columns() - 1);
+    if row_step == 0 || rows % row_step != 0 {
+        return Err(format!(
+            "row_step = {row_step}: expected a divisor of the {rows} span intervals (n_bays x span_subdiv)"
+        ));
+    }
+    if col_step == 0 || cols % col_step != 0 {
+        return Err(format!(
+            "col_step = {col_step}: expected a divisor of the {cols} chord intervals ((n_spars - 1) x chord_subdiv)"
+        ));
+    }
+    let l = sweep_deg.to_radians();
+    let ds = p.span_in / rows as f64 * row_step as f64;
+    let cb = p.box_width_in / l.cos() / cols as f64 * col_step as f64;
+    let n_chord = (cols / col_step + 1) as usize;
+    let at = |s: f64| nalgebra::Vector3::new(-s * l.sin() - 0.25 * cb, s * l.cos(), 0.5 * p.depth_in);
+    let pf = Planform {
+        name: "refined".into(),
+        root_le: at(0.5 * ds),
+        root_chord: n_chord as f64 * cb,
+        tip_le: at(p.span_in + 0.5 * ds),
+        tip_chord: n_chord as f64 * cb,
+        span_edges: Spacing::Uniform.fractions((rows / row_step) as usize),
+        chord_edges: Spacing::Uniform.fractions(n_chord),
+        first_id: 1,
+    };
+    Ok(Lattice::new(vec![pf.surface().map_err(|e| e.to_string())?]))
 }

@@ -75,8 +75,14 @@ impl Default for BannermanWing {
 /// `shared/BANNERMAN.md`. Used by [`BannermanWing::cards_with`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct WingDimensions {
-    /// Number of bays (rib stations 1..=n_bays beyond the root; 1..=9, thesis 6).
+    /// Number of bays (rib stations 1..=n_bays beyond the root; thesis 6).
     pub n_bays: u32,
+    /// Number of spars, evenly spaced across the box width (>= 2; thesis 2).
+    pub n_spars: u32,
+    /// Elements per bay along the span (>= 1; thesis 1).
+    pub span_subdiv: u32,
+    /// Elements per spar-to-spar cell along the chord (>= 1; thesis 1).
+    pub chord_subdiv: u32,
     /// Spar length along e_s (in; thesis 180), divided into equal bays.
     pub span_in: f64,
     /// Box width perpendicular to the spar axis (in; thesis 25); the streamwise rib length is
@@ -108,6 +114,9 @@ impl Default for WingDimensions {
     fn default() -> Self {
         WingDimensions {
             n_bays: 6,
+            n_spars: 2,
+            span_subdiv: 1,
+            chord_subdiv: 1,
             span_in: 180.0,
             box_width_in: 25.0,
             depth_in: 4.0,
@@ -130,11 +139,79 @@ impl WingDimensions {
         self.span_in / self.n_bays as f64
     }
 
+    /// Whether the wing uses the thesis' numbering (`tools/reference/make_decks.py`): two
+    /// spars, no subdivision and at most 9 bays. Otherwise the refined numbering of the module
+    /// documentation applies.
+    pub fn is_thesis_layout(&self) -> bool {
+        self.n_spars == 2 && self.span_subdiv == 1 && self.chord_subdiv == 1 && self.n_bays <= 9
+    }
+
+    /// Number of span rows of nodes (`n_bays * span_subdiv + 1`).
+    pub fn n_rows(&self) -> u32 {
+        self.n_bays.saturating_mul(self.span_subdiv).saturating_add(1)
+    }
+
+    /// Number of chord columns of nodes (`(n_spars - 1) * chord_subdiv + 1`).
+    pub fn n_columns(&self) -> u32 {
+        (self.n_spars.max(2) - 1)
+            .saturating_mul(self.chord_subdiv)
+            .saturating_add(1)
+    }
+
+    /// Number of grids (upper and lower skin nodes), as u64 so a size check cannot overflow.
+    pub fn n_grids(&self) -> u64 {
+        2 * (self.n_bays as u64 * self.span_subdiv as u64 + 1)
+            * ((self.n_spars.max(2) as u64 - 1) * self.chord_subdiv as u64 + 1)
+    }
+
+    /// The id of the node at span row `i`, chord column `j` (upper or lower skin).
+    pub fn grid_id(&self, i: u32, j: u32, upper: bool) -> u32 {
+        if self.is_thesis_layout() {
+            node_id(i, if upper { 0 } else { 1 } + if j == 0 { 0 } else { 2 })
+        } else {
+            refined_grid_id(self.n_columns(), i, j, upper)
+        }
+    }
+
+    /// The node of station `k` (0 root .. n_bays tip) at `which` (0 front upper, 1 front lower,
+    /// 2 rear upper, 3 rear lower), in either numbering.
+    pub fn station_node(&self, k: u32, which: u32) -> u32 {
+        let i = k * self.span_subdiv;
+        let j = if which >= 2 { self.n_columns() - 1 } else { 0 };
+        self.grid_id(i, j, which.is_multiple_of(2))
+    }
+
+    /// The upper nodes of stations 1..=n_bays on the front and rear spars, front then rear of
+    /// each: the load points of FORCE sets 1.. and of the thesis lattice.
+    pub fn load_nodes(&self) -> Vec<u32> {
+        (1..=self.n_bays)
+            .flat_map(|k| [self.station_node(k, 0), self.station_node(k, 2)])
+            .collect()
+    }
+
     /// Every impossible value, each as `name = value: what is expected`.
     pub fn problems(&self) -> Vec<String> {
         let mut v = Vec::new();
-        if !(1..=9).contains(&self.n_bays) {
-            v.push(format!("n_bays = {}: expected 1 to 9", self.n_bays));
+        if self.n_bays < 1 {
+            v.push(format!("n_bays = {}: expected 1 or more", self.n_bays));
+        }
+        if self.n_spars < 2 {
+            v.push(format!("n_spars = {}: expected 2 or more", self.n_spars));
+        }
+        if self.span_subdiv < 1 {
+            v.push(format!("span_subdiv = {}: expected 1 or more", self.span_subdiv));
+        }
+        if self.chord_subdiv < 1 {
+            v.push(format!("chord_subdiv = {}: expected 1 or more", self.chord_subdiv));
+        }
+        // 6 DOFs a grid; ids must stay below 2^31 (Nastran's integer fields).
+        if self.n_grids() > MAX_GRIDS {
+            v.push(format!(
+                "n_bays * span_subdiv and (n_spars - 1) * chord_subdiv give {} grids: expected at most {MAX_GRIDS} \
+                 (about {} million DOFs); reduce the subdivision",
+                self.n_grids(),
+                6 * MAX_GRIDS / 1_000_000
+            ));
         }
         for (name, x) in [
             ("span_in", self.span_in),
@@ -165,7 +242,15 @@ impl WingDimensions {
     }
 }
 
-/// Node id of station `k` at `which` (0 FU, 1 FL, 2 RU, 3 RL).
+/// Node id of row `i`, column `j` in the refined numbering with `nc` columns.
+fn refined_grid_id(nc: u32, i: u32, j: u32, upper: bool) -> u32 {
+    1 + 2 * (i * nc + j) + u32::from(!upper)
+}
+
+/// The largest refined wing: 5 million grids (30 million DOFs).
+pub const MAX_GRIDS: u64 = 5_000_000;
+
+/// Node id of station `k` at `which` (0 FU, 1 FL, 2 RU, 3 RL) in the thesis numbering.
 pub fn node_id(k: u32, which: u32) -> u32 {
     4 * k + 1 + which
 }
@@ -201,6 +286,9 @@ impl BannermanWing {
 
     /// Node positions by id for the given dimensions.
     pub fn nodes_with(&self, dims: &WingDimensions) -> Vec<(u32, [f64; 3])> {
+        if !dims.is_thesis_layout() {
+            return self.refined_nodes(dims);
+        }
         let l = self.sweep_deg.to_radians();
         let h = 0.5 * dims.depth_in;
         let mut out = Vec::new();
@@ -221,9 +309,14 @@ impl BannermanWing {
         self.cards_with(&WingDimensions::default())
     }
 
-    /// The cards of the wing with the given dimensions and materials (`n_bays` must be
-    /// 1..=9 so the thesis' element numbering stays unique: see [`WingDimensions::problems`]).
+    /// The cards of the wing with the given dimensions and materials: the thesis numbering
+    /// where [`WingDimensions::is_thesis_layout`], else the refined one (see the module
+    /// documentation). Check [`WingDimensions::problems`] first ([`BannermanWing::model_with`]
+    /// does).
     pub fn cards_with(&self, dims: &WingDimensions) -> Vec<Card> {
+        if !dims.is_thesis_layout() {
+            return self.refined_cards(dims);
+        }
         let nb = dims.n_bays;
         let mut v = Vec::new();
         let nodes = self.nodes_with(dims);
@@ -350,6 +443,174 @@ impl BannermanWing {
             v.push(c(
                 "FORCE",
                 vec![i(n as u32 + 1), i(*g), i(0), r(1.0), r(0.0), r(0.0), r(1.0)],
+            ));
+        }
+        v
+    }
+
+    /// Node positions of a refined wing (refined numbering), in id order.
+    fn refined_nodes(&self, dims: &WingDimensions) -> Vec<(u32, [f64; 3])> {
+        let id = |i: u32, j: u32, up: bool| refined_grid_id(dims.n_columns(), i, j, up);
+        let l = self.sweep_deg.to_radians();
+        let h = 0.5 * dims.depth_in;
+        let (nr, nc) = (dims.n_rows(), dims.n_columns());
+        let mut out = Vec::with_capacity(2 * (nr * nc) as usize);
+        for i in 0..nr {
+            let s = dims.span_in * i as f64 / (nr - 1).max(1) as f64;
+            let (xf, y) = (-s * l.sin(), s * l.cos());
+            for j in 0..nc {
+                let x = xf + dims.box_width_in * j as f64 / (nc - 1) as f64 / l.cos();
+                out.push((id(i, j, true), [x, y, h]));
+                out.push((id(i, j, false), [x, y, -h]));
+            }
+        }
+        out
+    }
+
+    /// The cards in the refined numbering whatever the dimensions (the thesis layout
+    /// included: the same wing as [`BannermanWing::cards_with`] under other ids, which is how
+    /// the refined numbering is checked against the thesis'). Check
+    /// [`WingDimensions::problems`] first.
+    pub fn refined_cards(&self, dims: &WingDimensions) -> Vec<Card> {
+        let (nr, nc) = (dims.n_rows(), dims.n_columns());
+        let (ss, cs) = (dims.span_subdiv.max(1), dims.chord_subdiv.max(1));
+        let g = |i: u32, j: u32, up: bool| refined_grid_id(nc, i, j, up);
+        let mut v = Vec::new();
+        let nodes = self.refined_nodes(dims);
+        for (id, x) in &nodes {
+            v.push(c("GRID", vec![i(*id), Field::Blank, r(x[0]), r(x[1]), r(x[2])]));
+        }
+        let rho = if self.rho > 0.0 { r(self.rho) } else { Field::Blank };
+        v.push(c(
+            "MAT1",
+            vec![i(1), r(dims.e_al_psi), Field::Blank, r(dims.nu_al), rho.clone()],
+        ));
+        let mut eid = 0u32;
+        let mut next = || {
+            eid += 1;
+            eid
+        };
+        let skins: Vec<[u32; 4]> = [true, false]
+            .into_iter()
+            .flat_map(|up| {
+                (0..nr - 1).flat_map(move |a| {
+                    (0..nc - 1).map(move |b| [g(a, b, up), g(a, b + 1, up), g(a + 1, b + 1, up), g(a + 1, b, up)])
+                })
+            })
+            .collect();
+        let skin_card = match self.skin_element {
+            SkinElement::Cquad2 => "CQUAD2",
+            SkinElement::Cquad4 => "CQUAD4",
+        };
+        let l = self.sweep_deg.to_radians();
+        // Every skin quad's G1 -> G2 edge runs streamwise (+x), as in the thesis wing.
+        let edge = [0.0, 0.0, 0.0];
+        let streamwise = [1.0, 0.0, 0.0];
+        match &self.skin {
+            Skin::Aluminum => {
+                for q in &skins {
+                    v.push(c(skin_card, vec![i(next()), i(1), i(q[0]), i(q[1]), i(q[2]), i(q[3])]));
+                }
+                v.push(match self.skin_element {
+                    SkinElement::Cquad2 => c("PQUAD2", vec![i(1), i(1), r(dims.t_skin_al_in)]),
+                    SkinElement::Cquad4 => c("PSHELL", vec![i(1), i(1), r(dims.t_skin_al_in), i(1), r(1.0)]),
+                });
+            }
+            Skin::Plies(angles) => {
+                for theta in angles {
+                    let th = self.material_angle_deg(edge, streamwise, *theta);
+                    for q in &skins {
+                        v.push(c(
+                            skin_card,
+                            vec![i(next()), i(1), i(q[0]), i(q[1]), i(q[2]), i(q[3]), r(th)],
+                        ));
+                    }
+                }
+                v.push(match self.skin_element {
+                    SkinElement::Cquad2 => c("PQUAD2", vec![i(1), i(2), r(dims.t_ply_in)]),
+                    SkinElement::Cquad4 => c("PSHELL", vec![i(1), i(2), r(dims.t_ply_in), i(2), r(1.0)]),
+                });
+                let q = dims.q_ply_psi;
+                v.push(c(
+                    "MAT2",
+                    vec![i(2), r(q[0]), r(q[1]), r(0.0), r(q[2]), r(0.0), r(q[3]), rho],
+                ));
+            }
+        }
+        let spars: Vec<u32> = (0..dims.n_spars).map(|m| m * cs).collect();
+        let ribs: Vec<u32> = (1..=dims.n_bays).map(|k| k * ss).collect();
+        for &j in &spars {
+            for a in 0..nr - 1 {
+                let f = vec![
+                    i(next()),
+                    i(2),
+                    i(g(a, j, true)),
+                    i(g(a + 1, j, true)),
+                    i(g(a + 1, j, false)),
+                    i(g(a, j, false)),
+                ];
+                v.push(c("CSHEAR", f));
+            }
+        }
+        for &a in &ribs {
+            for j in 0..nc - 1 {
+                let f = vec![
+                    i(next()),
+                    i(3),
+                    i(g(a, j, true)),
+                    i(g(a, j + 1, true)),
+                    i(g(a, j + 1, false)),
+                    i(g(a, j, false)),
+                ];
+                v.push(c("CSHEAR", f));
+            }
+        }
+        v.push(c("PSHEAR", vec![i(2), i(1), r(dims.t_spar_web_in)]));
+        v.push(c("PSHEAR", vec![i(3), i(1), r(dims.t_rib_web_in)]));
+        for &j in &spars {
+            for up in [true, false] {
+                for a in 0..nr - 1 {
+                    v.push(c("CROD", vec![i(next()), i(4), i(g(a, j, up)), i(g(a + 1, j, up))]));
+                }
+            }
+        }
+        for &j in &spars {
+            for a in 0..nr {
+                let pid = if a.is_multiple_of(ss) { 5 } else { 6 };
+                v.push(c("CROD", vec![i(next()), i(pid), i(g(a, j, true)), i(g(a, j, false))]));
+            }
+        }
+        for &a in &ribs {
+            for j in (0..nc).filter(|j| !j.is_multiple_of(cs)) {
+                v.push(c("CROD", vec![i(next()), i(7), i(g(a, j, true)), i(g(a, j, false))]));
+            }
+        }
+        for &a in &ribs {
+            for up in [true, false] {
+                for j in 0..nc - 1 {
+                    v.push(c("CROD", vec![i(next()), i(5), i(g(a, j, up)), i(g(a, j + 1, up))]));
+                }
+            }
+        }
+        v.push(c("PROD", vec![i(4), i(1), r(dims.a_spar_cap_in2), r(0.0)]));
+        v.push(c("PROD", vec![i(5), i(1), r(dims.a_rib_cap_in2), r(0.0)]));
+        let ds = dims.span_in / (nr - 1).max(1) as f64;
+        let dc = dims.box_width_in / l.cos() / (nc - 1) as f64;
+        if ss > 1 {
+            v.push(c("PROD", vec![i(6), i(1), r(dims.t_spar_web_in * ds), r(0.0)]));
+        }
+        if cs > 1 {
+            v.push(c("PROD", vec![i(7), i(1), r(dims.t_rib_web_in * dc), r(0.0)]));
+        }
+        v.push(c(
+            "SPC1",
+            vec![i(1), i(123456), i(1), Field::Str("THRU".into()), i(2 * nc)],
+        ));
+        let loads = (1..=dims.n_bays).flat_map(|k| [g(k * ss, 0, true), g(k * ss, nc - 1, true)]);
+        for (n, gid) in loads.enumerate() {
+            v.push(c(
+                "FORCE",
+                vec![i(n as u32 + 1), i(gid), i(0), r(1.0), r(0.0), r(0.0), r(1.0)],
             ));
         }
         v

@@ -21,6 +21,10 @@
 //! `G C D^T (Q x)` (two dense products, `M` never formed), and [`MatrixFreeSystem`] applies
 //! `M` with no dense box matrix at all: `Q x` by the influence matrix' LU, `C D^T f` by one
 //! sparse solve, `G u` by the spline rows.
+//!
+//! Residual check (issue 8): every root carries its residual and [`Root::converged`]
+//! (`|M x - lambda x| <=` [`ROOT_RESIDUAL_LIMIT`] `|M| |x|`); a root that fails it is kept,
+//! flagged, with a warning ([`Roots::warnings`]), and is never the divergence root.
 
 use crate::eigen::{Eigenpair, KrylovOptions, KrylovResult, LinearOperator, largest_eigenvalues};
 use crate::error::AeroError;
@@ -32,6 +36,30 @@ use wingdiv_core::Structure;
 /// Above this many boxes [`EigenMethod::Auto`] uses the iterative solver (a dense
 /// eigendecomposition of 1,000 boxes takes about a second; its cost grows as n^3).
 pub const DENSE_MAX_BOXES: usize = 1000;
+
+/// The largest residual of a root reported as converged, relative to the operator norm: a
+/// root `q = 1/lambda` with eigenvector `x` is converged when
+/// `|M x - lambda x| <= ROOT_RESIDUAL_LIMIT |M| |x|` ([`Root::operator_residual`]). `|M|` is
+/// the Frobenius norm of `M` on the dense path and, on the Krylov path, the largest `|M v|`
+/// over the unit basis vectors (a lower bound of the 2-norm, so the test is not looser than
+/// with the true norm). A backward-stable dense solution sits near `n eps`; the Krylov
+/// iteration stops at [`KrylovOptions::tol`] relative to `|lambda| <= |M|`. A root that fails
+/// the test is kept in [`Roots`], flagged, and never taken as the divergence root.
+pub const ROOT_RESIDUAL_LIMIT: f64 = 1e-8;
+
+/// `|M x - lambda x| / (|M| |x|)` from the root residual `|q M x - x| / |x|` (`|q lambda| = 1`).
+fn operator_residual(residual: f64, lambda_abs: f64, operator_norm: f64) -> f64 {
+    if operator_norm > 0.0 && operator_norm.is_finite() {
+        residual * lambda_abs / operator_norm
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Whether a relative operator residual passes [`ROOT_RESIDUAL_LIMIT`].
+pub fn passes_residual_check(operator_residual: f64) -> bool {
+    operator_residual.is_finite() && operator_residual <= ROOT_RESIDUAL_LIMIT
+}
 
 /// How the roots of the reduced problem are found.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -62,8 +90,10 @@ impl EigenMethod {
     }
 }
 
-/// Roots from converged eigenpairs of `M` (`q = 1 / lambda`), sorted as [`Roots`].
-pub fn roots_from_pairs(pairs: &[Eigenpair]) -> Roots {
+/// Roots from eigenpairs of `M` (`q = 1 / lambda`), sorted as [`Roots`]; `operator_norm` is
+/// the `|M|` of the residual check ([`ROOT_RESIDUAL_LIMIT`]), e.g. [`KrylovResult::operator_norm`].
+/// A pair that fails the check (or that [`Eigenpair::converged`] flags) is kept, flagged.
+pub fn roots_from_pairs(pairs: &[Eigenpair], operator_norm: f64) -> Roots {
     let mut roots: Vec<Root> = pairs
         .iter()
         .filter(|p| p.re.hypot(p.im) > 0.0)
@@ -97,6 +127,9 @@ pub fn roots_from_pairs(pairs: &[Eigenpair]) -> Roots {
                 mode,
                 // |q M x - x| / |x| = |q| |M x - lambda x| / |x| and |q| |lambda| = 1.
                 residual: p.residual,
+                operator_residual: operator_residual(p.residual, p.re.hypot(p.im), operator_norm),
+                converged: p.converged
+                    && passes_residual_check(operator_residual(p.residual, p.re.hypot(p.im), operator_norm)),
             }
         })
         .collect();
@@ -155,8 +188,14 @@ pub struct Root {
     pub kind: RootKind,
     /// The box angles of the mode (real part), normalised to a largest entry of +1.
     pub mode: Vec<f64>,
-    /// Eigen residual `|q M x - x| / |x|`.
+    /// Eigen residual `|q M x - x| / |x|` (equal to `|M x - lambda x| / (|lambda| |x|)`).
     pub residual: f64,
+    /// The residual relative to the operator norm, `|M x - lambda x| / (|M| |x|)`.
+    pub operator_residual: f64,
+    /// Whether the root passes its residual check (`operator_residual <=`
+    /// [`ROOT_RESIDUAL_LIMIT`]): a root that fails it is kept, flagged here, and is never the
+    /// divergence root ([`Roots::q_divergence`]).
+    pub converged: bool,
 }
 
 /// All roots, sorted: divergence roots by increasing q, then negative roots by increasing
@@ -168,14 +207,46 @@ pub struct Roots {
 }
 
 impl Roots {
-    /// The lowest divergence dynamic pressure, or `None`: the wing does not diverge.
+    /// The lowest converged divergence dynamic pressure, or `None`: the wing does not diverge
+    /// (or no divergence root passed its residual check: see [`Roots::flagged`]).
     pub fn q_divergence(&self) -> Option<f64> {
-        self.roots.iter().find(|r| r.kind == RootKind::Divergence).map(|r| r.q)
+        self.divergence().next().map(|r| r.q)
     }
 
-    /// The divergence roots only, lowest first.
+    /// The converged divergence roots only, lowest first.
     pub fn divergence(&self) -> impl Iterator<Item = &Root> {
-        self.roots.iter().filter(|r| r.kind == RootKind::Divergence)
+        self.roots
+            .iter()
+            .filter(|r| r.kind == RootKind::Divergence && r.converged)
+    }
+
+    /// The roots that failed their residual check (kept, never reported as converged).
+    pub fn flagged(&self) -> impl Iterator<Item = &Root> {
+        self.roots.iter().filter(|r| !r.converged)
+    }
+
+    /// One warning per flagged root (empty when every root converged).
+    pub fn warnings(&self) -> Vec<String> {
+        self.flagged()
+            .map(|r| {
+                format!(
+                    "the {} root q = {:.7e}{} did not converge: residual |M x - lambda x| / (|M| |x|) = {:.1e} \
+                     exceeds {ROOT_RESIDUAL_LIMIT:.0e}; it is reported flagged, not as a divergence root",
+                    match r.kind {
+                        RootKind::Divergence => "divergence",
+                        RootKind::Negative => "negative",
+                        RootKind::Complex => "complex",
+                    },
+                    r.q,
+                    if r.imag != 0.0 {
+                        format!(" {:+.3e} i", r.imag)
+                    } else {
+                        String::new()
+                    },
+                    r.operator_residual
+                )
+            })
+            .collect()
     }
 }
 
@@ -278,7 +349,10 @@ impl AeroelasticSystem {
     /// The roots by the chosen method.
     pub fn roots_with(&self, method: &EigenMethod) -> Result<Roots, AeroError> {
         match method.resolve(self.q_matrix.nrows()) {
-            EigenMethod::Krylov(o) => Ok(roots_from_pairs(&largest_eigenvalues(&Product(self), &o)?.pairs)),
+            EigenMethod::Krylov(o) => {
+                let r = largest_eigenvalues(&Product(self), &o)?;
+                Ok(roots_from_pairs(&r.pairs, r.operator_norm))
+            }
             _ => self.dense_roots(),
         }
     }
@@ -286,7 +360,7 @@ impl AeroelasticSystem {
     /// The Krylov-Schur roots with the iteration's statistics.
     pub fn krylov_roots(&self, options: &KrylovOptions) -> Result<(Roots, KrylovResult), AeroError> {
         let r = largest_eigenvalues(&Product(self), options)?;
-        Ok((roots_from_pairs(&r.pairs), r))
+        Ok((roots_from_pairs(&r.pairs, r.operator_norm), r))
     }
 
     /// Every root by a dense eigendecomposition of `M`.
@@ -309,6 +383,7 @@ impl AeroelasticSystem {
             .map_err(|e| AeroError::Unsupported(format!("the eigen solution failed: {e:?}")))?;
         let (s, u) = (eig.S(), eig.U());
         let scale = (0..n).map(|k| s[k].norm()).fold(0.0, f64::max);
+        let m_norm = m.norm();
         let mut roots = Vec::new();
         for k in 0..n {
             let lam = s[k];
@@ -361,12 +436,15 @@ impl AeroelasticSystem {
                 }
                 (num / den).sqrt()
             };
+            let operator_residual = operator_residual(residual, lam.norm(), m_norm);
             roots.push(Root {
                 q,
                 imag: if real { 0.0 } else { qi },
                 kind,
                 mode,
                 residual,
+                operator_residual,
+                converged: passes_residual_check(operator_residual),
             });
         }
         sort_roots(&mut roots);
@@ -510,7 +588,7 @@ impl<'a> MatrixFreeSystem<'a> {
     /// The roots of smallest |q| by Krylov-Schur, with the iteration's statistics.
     pub fn roots(&self, options: &KrylovOptions) -> Result<(Roots, KrylovResult), AeroError> {
         let r = largest_eigenvalues(self, options)?;
-        Ok((roots_from_pairs(&r.pairs), r))
+        Ok((roots_from_pairs(&r.pairs, r.operator_norm), r))
     }
 }
 

@@ -20,7 +20,8 @@
 //! Converged Ritz vectors stay in the kept basis (locking by thick restart). Wanted: the
 //! `nev` eigenvalues of largest modulus; with `need_positive`, the wanted set grows past them
 //! until it holds a real positive eigenvalue (a divergence root) or `max_nev` values.
-//! Deterministic: a fixed start vector and serial orthogonalisation.
+//! Deterministic: a fixed start vector and serial orthogonalisation. A wanted pair that has
+//! not converged when the restarts run out is returned flagged ([`Eigenpair::converged`]).
 
 use crate::error::AeroError;
 use faer::Mat;
@@ -63,7 +64,8 @@ impl Default for KrylovOptions {
     }
 }
 
-/// One converged eigenpair `M x = lambda x` (complex pairs: the member with Im > 0).
+/// One eigenpair `M x = lambda x` (complex pairs: the member with Im > 0), with its
+/// residual check.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Eigenpair {
     /// Real part of lambda.
@@ -76,13 +78,22 @@ pub struct Eigenpair {
     pub vector_im: Vec<f64>,
     /// `|M x - lambda x| / (|lambda| |x|)`.
     pub residual: f64,
+    /// Whether the pair passed its residual check: `|M x - lambda x| <=`
+    /// [`crate::divergence::ROOT_RESIDUAL_LIMIT`] `|M| |x|` with `|M|` the
+    /// [`KrylovResult::operator_norm`]. A wanted pair that did not converge within
+    /// [`KrylovOptions::max_restarts`] is returned with `false`, never dropped silently.
+    pub converged: bool,
 }
 
 /// What the iteration did.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KrylovResult {
-    /// The converged eigenpairs of largest modulus, largest first (each complex pair once).
+    /// The eigenpairs of largest modulus, largest first (each complex pair once): the wanted
+    /// ones, converged or flagged ([`Eigenpair::converged`]), and any further converged ones.
     pub pairs: Vec<Eigenpair>,
+    /// The estimate of `|M|` the residual check uses: the largest `|M v|` over the unit basis
+    /// vectors `v` applied, or the largest `|lambda|` if more (both lower bounds of the 2-norm).
+    pub operator_norm: f64,
     /// Products with the operator.
     pub products: usize,
     /// Restarts.
@@ -216,6 +227,7 @@ pub fn largest_eigenvalues(op: &dyn LinearOperator, options: &KrylovOptions) -> 
             products: 0,
             restarts: 0,
             converged: true,
+            operator_norm: 0.0,
         });
     }
     let nev = options.nev.clamp(1, n);
@@ -226,6 +238,7 @@ pub fn largest_eigenvalues(op: &dyn LinearOperator, options: &KrylovOptions) -> 
     let mut products = 0;
     let mut restarts = 0;
     let mut pending: Vec<f64> = Vec::new();
+    let mut operator_norm: f64 = 0.0;
     loop {
         // Expand by one product (unless the space is invariant), then check every 8 columns
         // and when the basis is full.
@@ -240,6 +253,7 @@ pub fn largest_eigenvalues(op: &dyn LinearOperator, options: &KrylovOptions) -> 
                 ));
             }
             let scale = norm(&y);
+            operator_norm = operator_norm.max(scale);
             let mut next = y.clone();
             w.push(y);
             let len = orthogonalise(&v, &mut next);
@@ -286,9 +300,25 @@ pub fn largest_eigenvalues(op: &dyn LinearOperator, options: &KrylovOptions) -> 
                     p.residual = residual(vb, &w, p);
                 }
             }
+            // The spectral radius is a lower bound of the 2-norm too.
+            if let Some(p) = pairs.first() {
+                operator_norm = operator_norm.max(p.re.hypot(p.im));
+            }
+            // The wanted pairs are all returned (flagged when not converged); beyond them only
+            // the converged ones.
+            let passes = |p: &Ritz| {
+                crate::divergence::passes_residual_check(if operator_norm > 0.0 {
+                    p.residual * p.re.hypot(p.im) / operator_norm
+                } else {
+                    f64::INFINITY
+                })
+            };
             let pairs: Vec<Eigenpair> = pairs
                 .iter()
-                .filter(|p| p.residual <= options.tol.max(1e-8) && p.im >= -1e-14 * p.re.hypot(p.im))
+                .enumerate()
+                .filter(|(i, p)| *i < k || (p.residual <= options.tol.max(1e-8) && passes(p)))
+                .map(|(_, p)| p)
+                .filter(|p| p.im >= -1e-14 * p.re.hypot(p.im))
                 .filter(|p| !(p.im.abs() > 0.0 && p.im < 0.0))
                 .map(|p| {
                     let mut x = combine(
@@ -308,6 +338,7 @@ pub fn largest_eigenvalues(op: &dyn LinearOperator, options: &KrylovOptions) -> 
                             vec![0.0; n]
                         },
                         residual: p.residual,
+                        converged: passes(p),
                     }
                 })
                 .collect();
@@ -316,6 +347,7 @@ pub fn largest_eigenvalues(op: &dyn LinearOperator, options: &KrylovOptions) -> 
                 products,
                 restarts,
                 converged: all,
+                operator_norm,
             });
         }
         if !full {

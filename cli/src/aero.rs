@@ -36,14 +36,41 @@ pub struct AeroArgs {
     pub json: Option<PathBuf>,
 }
 
-/// The lattice (in its aerodynamic frame), that frame, the default symmetry and the
-/// reference area of the modelled surfaces if the input gives one.
-fn lattice(path: &Path) -> Result<(Lattice, Frame, Symmetry, Option<f64>)> {
+/// Where the boxes come from: errors of the aero models about boxes are located in it (the
+/// file, line and surface or panel card of each box they name).
+enum Source {
+    /// A study file's `[surface]` tables.
+    Surface(Box<SurfaceInput>),
+    /// A deck's CAERO panels.
+    Deck(Box<AeroData>),
+}
+
+impl Source {
+    /// `e` with the place of every box it names.
+    fn locate(&self, e: wingdiv_aero::AeroError) -> wingdiv_aero::AeroError {
+        match self {
+            Source::Surface(input) => input.locate(e),
+            Source::Deck(aero) => wingdiv_aero::deck::locate(aero, e),
+        }
+    }
+}
+
+/// The lattice (in its aerodynamic frame), that frame, the default symmetry, the
+/// reference area of the modelled surfaces if the input gives one, and where the boxes are.
+fn lattice(path: &Path) -> Result<(Lattice, Frame, Symmetry, Option<f64>, Source)> {
     let is_toml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"));
     if is_toml {
         let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
         let input = SurfaceInput::parse(&text, &path.display().to_string())?;
-        return Ok((input.lattice()?, Frame::basic(), Symmetry::None, input.s_ref()));
+        let lat = input.lattice().map_err(|e| input.locate(e))?;
+        let s_ref = input.s_ref();
+        return Ok((
+            lat,
+            Frame::basic(),
+            Symmetry::None,
+            s_ref,
+            Source::Surface(Box::new(input)),
+        ));
     }
     let deck = Deck::read(path).map_err(|e| anyhow!("{e}"))?;
     let l = deck.into_model(ReadOptions::default()).map_err(|e| anyhow!("{e}"))?;
@@ -62,16 +89,17 @@ fn lattice(path: &Path) -> Result<(Lattice, Frame, Symmetry, Option<f64>)> {
     };
     // Nastran's REFS is the area of the modelled half (doubled in `run` with a sym image).
     let s_ref = aero.aeros.as_ref().map(|a| a.refs).filter(|s| *s > 0.0);
-    let lat = wingdiv_aero::deck::lattice_from_aerodata(&aero, &geometry)?;
+    let lat = wingdiv_aero::deck::lattice_from_aerodata(&aero, &geometry)
+        .map_err(|e| wingdiv_aero::deck::locate(&aero, e))?;
     if lat.is_empty() {
         anyhow::bail!("{}: no CAERO1 or CAERO4 panel", path.display());
     }
-    Ok((lat, frame, sym, s_ref))
+    Ok((lat, frame, sym, s_ref, Source::Deck(Box::new(aero))))
 }
 
 /// Run the command.
 pub fn run(a: &AeroArgs) -> Result<()> {
-    let (lat, frame, default_sym, half_ref) = lattice(&a.surface)?;
+    let (lat, frame, default_sym, half_ref, source) = lattice(&a.surface)?;
     let symmetry = match &a.symmetry {
         Some(s) => Symmetry::parse(s)?,
         None => default_sym,
@@ -87,7 +115,7 @@ pub fn run(a: &AeroArgs) -> Result<()> {
     let settings: serde_json::Value =
         serde_json::from_str(&a.settings).with_context(|| format!("--settings '{}' is not JSON", a.settings))?;
     let model = registry::build(&a.model, &settings)?;
-    let q = model.force_matrix(&lat, &flow)?;
+    let q = model.force_matrix(&lat, &flow).map_err(|e| source.locate(e))?;
     let r = RigidResults::new(&lat, &q, &flow, s_ref);
     let cp = frame.to_basic_point(&Vector3::new(
         r.x_cp,

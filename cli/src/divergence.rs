@@ -5,7 +5,7 @@ use anyhow::{Context, Result};
 use serde_json::{Value, json};
 use std::path::PathBuf;
 use wingdiv_aero::Symmetry;
-use wingdiv_aero::divergence::RootKind;
+use wingdiv_aero::divergence::{ROOT_RESIDUAL_LIMIT, RootKind};
 use wingdiv_aero::nastran::{DeckDivergence, DivergenceOptions, run_deck};
 use wingdiv_core::bulk::{Deck, ReadOptions};
 
@@ -71,6 +71,8 @@ pub fn to_json(r: &DeckDivergence) -> Value {
                         "imag": num(x.root.imag),
                         "speed": x.speed.map_or(Value::Null, num),
                         "residual": num(x.root.residual),
+                        "operator_residual": num(x.root.operator_residual),
+                        "converged": x.root.converged,
                     });
                     if x.root.kind == RootKind::Divergence {
                         v["mode"] = json!(
@@ -102,6 +104,8 @@ pub fn to_json(r: &DeckDivergence) -> Value {
                 "nroot": q.nroot,
                 "diverges": q.diverges(),
                 "q_divergence": q.all.q_divergence().map_or(Value::Null, num),
+                "residual_limit": ROOT_RESIDUAL_LIMIT,
+                "warnings": q.all.warnings(),
                 "roots": roots,
             });
             if let Some(p) = &q.power {
@@ -146,6 +150,12 @@ pub fn run(a: &DivergenceArgs) -> Result<()> {
         ..Default::default()
     };
     let r = run_deck(&l, &options).with_context(|| format!("{}", a.deck.display()))?;
+    // A root that failed its residual check is listed flagged, never as the divergence root.
+    for q in &r.requests {
+        for w in q.all.warnings() {
+            eprintln!("warning: {}: subcase {}: {w}", a.deck.display(), q.subcase);
+        }
+    }
     if let Some(p) = &a.json {
         return output::write_atomic(p, &serde_json::to_string_pretty(&to_json(&r))?);
     }
@@ -170,18 +180,19 @@ pub fn run(a: &DivergenceArgs) -> Result<()> {
             }
         );
         println!(
-            "  {:>4} {:>11} {:>16} {:>14} {:>14} {:>10}",
-            "root", "kind", "q", "imag", "speed", "residual"
+            "  {:>4} {:>11} {:>16} {:>14} {:>14} {:>10} {:>9}",
+            "root", "kind", "q", "imag", "speed", "residual", "converged"
         );
         for (k, x) in q.roots.iter().enumerate() {
             println!(
-                "  {:>4} {:>11} {:>16.7} {:>14.6e} {:>14} {:>10.1e}",
+                "  {:>4} {:>11} {:>16.7} {:>14.6e} {:>14} {:>10.1e} {:>9}",
                 k + 1,
                 kind(x.root.kind),
                 x.root.q,
                 x.root.imag,
                 x.speed.map_or("-".to_string(), |s| format!("{s:.4}")),
-                x.root.residual
+                x.root.residual,
+                if x.root.converged { "yes" } else { "NO" }
             );
         }
         if let Some(p) = &q.power {

@@ -280,3 +280,65 @@ fn aero_on_reference_decks() {
     // Strip theory with a0 = 2 pi on the deck's REFS (the whole planform): CL_alpha = 2 pi.
     assert!(out.contains("CL_alpha 6.283185"), "{out}");
 }
+
+/// Issue 8: an aero-model error about boxes names where each box is, as elsewhere: the surface
+/// file's line and surface, or the deck's panel card, file and line.
+#[test]
+fn aero_box_errors_are_located() {
+    let d = scratch("aero_locate");
+    // Surface 1's control points (x = 0.75) have the x of surface 2's vortex points
+    // (0.5 + 1/4): the thesis lattice's Eq 17 is singular there.
+    let p = d.join("aligned.toml");
+    let second = "[[surface]]\nroot_le = [0.5, 3.0, 0.0]\nroot_chord = 1.0\ntip_le = [0.5, 4.0, 0.0]\ntip_chord = 1.0\nnspan = 1\nnchord = 1\n";
+    let first = "[[surface]]\nroot_le = [0.0, 0.0, 0.0]\nroot_chord = 1.0\ntip_le = [0.0, 2.0, 0.0]\ntip_chord = 1.0\nnspan = 2\nnchord = 1\n\n";
+    std::fs::write(&p, format!("{first}{second}")).expect("write");
+    let (code, _, err) = wingdiv(&["aero", p.to_str().expect("utf8"), "--model", "thesis-lattice"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("singular") && err.contains("box 1 is in") && err.contains("aligned.toml:9: surface 2"),
+        "{err}"
+    );
+    // The same on a deck: the thesis lattice on HA144B's CAERO1 panel.
+    let deck = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/nastran/ha144b_diverg_symmetric.bdf");
+    let (code, _, err) = wingdiv(&["aero", deck.to_str().expect("utf8"), "--model", "thesis-lattice"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("singular")
+            && err.contains("is on CAERO1 1001 at")
+            && err.contains("ha144b_diverg_symmetric.bdf:40"),
+        "{err}"
+    );
+}
+
+/// Issue 8: `wingdiv divergence --json` carries every root's residual check; on HA144B every
+/// root converges and q_divergence is a converged divergence root.
+#[test]
+fn divergence_json_flags_roots() {
+    let d = scratch("diverg_flags");
+    let deck = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/reference/nastran/ha144b_diverg_symmetric.bdf");
+    let json = d.join("div.json");
+    let (code, _, err) = wingdiv(&[
+        "divergence",
+        deck.to_str().expect("utf8"),
+        "--json",
+        json.to_str().expect("utf8"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("did not converge"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).expect("json")).expect("JSON");
+    let req = &v["requests"][0];
+    assert_eq!(req["warnings"].as_array().map(Vec::len), Some(0), "{req}");
+    assert!(req["residual_limit"].as_f64().is_some_and(|l| l > 0.0 && l < 1e-6));
+    let roots = req["roots"].as_array().expect("roots");
+    assert!(!roots.is_empty());
+    for r in roots {
+        assert_eq!(r["converged"], serde_json::json!(true), "{r}");
+        assert!(r["operator_residual"].as_f64().is_some_and(|x| x < 1e-10), "{r}");
+    }
+    let qd = req["q_divergence"].as_f64().expect("q_divergence");
+    assert!(
+        roots
+            .iter()
+            .any(|r| r["kind"] == "divergence" && r["q"].as_f64() == Some(qd))
+    );
+}

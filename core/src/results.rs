@@ -12,7 +12,7 @@
 //!          ── StudyFinished(&StudySummary) ─> observer (all results in case order, claims)
 //! ```
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// What a study is, announced before its first case runs.
@@ -45,7 +45,7 @@ pub struct StudyInfo {
 }
 
 /// One root of the divergence eigenproblem `q M x = x`, as reported per case.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RootSummary {
     /// Dynamic pressure of the root (real part for a complex pair), model pressure unit.
     pub q: f64,
@@ -53,6 +53,15 @@ pub struct RootSummary {
     pub kind: String,
     /// Imaginary part of q (0 for real roots), model pressure unit.
     pub imag: f64,
+    /// Whether the root passed its eigen residual check (see
+    /// `wingdiv_aero::divergence::ROOT_RESIDUAL_LIMIT`); a flagged root (`false`) is never the
+    /// case's divergence root. Missing in old recordings: `true`.
+    #[serde(default = "converged_default")]
+    pub converged: bool,
+}
+
+fn converged_default() -> bool {
+    true
 }
 
 /// One structural grid of a divergence mode.

@@ -6,7 +6,10 @@
 //!   numbers of hand-written files) and the expected form; all problems are reported together;
 //! - every study file in `examples/` parses and runs (the thesis study reduced to every 7th
 //!   case plus its θ = 0 references, to keep the suite fast) with no failed case;
-//! - `examples/thesis.toml` is the built-in study: the same cases in the same order.
+//! - `examples/thesis.toml` is the built-in study: the same cases in the same order;
+//! - `Study::read` refuses what is not a regular file (`/dev/zero`, a directory) at once,
+//!   without reading, and a file over `MAX_STUDY_BYTES`; a non-UTF-8 file names the line (and
+//!   column) of its first bad byte.
 //!
 //! Reference: the files themselves; tolerance: exact (text and case lists).
 
@@ -128,4 +131,53 @@ fn thesis_example_is_the_built_in_study() {
     let built = thesis().unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(file.cases, built.cases);
     assert_eq!(built.cases.len(), 505);
+}
+
+fn read_err(path: &Path) -> String {
+    match Study::read(path) {
+        Ok(_) => panic!("expected an error reading {}", path.display()),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn not_a_regular_file_is_refused_unread() {
+    let t = std::time::Instant::now();
+    let zero = Path::new("/dev/zero");
+    if zero.exists() {
+        let e = read_err(zero);
+        assert!(e.contains("/dev/zero") && e.contains("not a regular file"), "{e}");
+    }
+    let dir = std::env::temp_dir();
+    let e = read_err(&dir);
+    assert!(e.contains("not a regular file"), "{e}");
+    assert!(t.elapsed().as_secs_f64() < 2.0, "refused without reading");
+}
+
+#[test]
+fn oversized_and_non_utf8_files() {
+    let dir = std::env::temp_dir().join(format!("wingdiv_study_file_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    // Non-UTF-8: a Latin-1 degree sign in a comment on line 3, after 11 characters.
+    let bad = dir.join("latin1.toml");
+    let mut bytes = HEAD.as_bytes().to_vec();
+    bytes.extend_from_slice(b"# sweep 30\xb0 forward\n[[cases]]\n");
+    std::fs::write(&bad, &bytes).expect("write");
+    let e = read_err(&bad);
+    assert!(
+        e.contains("latin1.toml") && e.contains("line 3, column 11") && e.contains("0xb0") && e.contains("UTF-8"),
+        "{e}"
+    );
+    // Over the limit (a sparse file: no 16 MiB written).
+    let big = dir.join("big.toml");
+    let f = std::fs::File::create(&big).expect("create");
+    f.set_len(wingdiv_aero::study::MAX_STUDY_BYTES + 1).expect("set_len");
+    drop(f);
+    let e = read_err(&big);
+    assert!(e.contains("big.toml") && e.contains("at most"), "{e}");
+    // A good file still reads.
+    let good = dir.join("good.toml");
+    std::fs::write(&good, format!("{HEAD}[[cases]]\n")).expect("write");
+    assert!(Study::read(&good).is_ok());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -64,17 +64,20 @@ fn case(
                 q,
                 kind: "divergence".into(),
                 imag: 0.0,
+                converged: true,
             },
             RootSummary {
                 q: -3.0 * q,
                 kind: "negative".into(),
                 imag: 0.0,
+                converged: true,
             },
         ],
         None => vec![RootSummary {
             q: -1.25,
             kind: "negative".into(),
             imag: 0.0,
+            converged: true,
         }],
     };
     CaseResult {

@@ -128,6 +128,13 @@ pub struct RootMessage {
     pub kind: String,
     /// Imaginary part of q.
     pub imag: f64,
+    /// Whether the root passed its residual check (absent in old recordings: true).
+    #[serde(default = "root_converged_default")]
+    pub converged: bool,
+}
+
+fn root_converged_default() -> bool {
+    true
 }
 
 /// The mode shape arrays of a case, on the nodes and boxes of a [`ModelMessage`].
@@ -450,9 +457,12 @@ pub fn schemas() -> Vec<(&'static str, &'static str, Value)> {
             "params": {"type": "object", "additionalProperties": {"type": "string"}}
         }),
     );
-    let root = sub(json!({
-        "q": num, "kind": {"type": "string", "enum": ["divergence", "negative", "complex"]}, "imag": num
+    let mut root = sub(json!({
+        "q": num, "kind": {"type": "string", "enum": ["divergence", "negative", "complex"]}, "imag": num,
+        "converged": {"type": "boolean"}
     }));
+    // `converged` is optional: recordings before it validate (it reads back as true).
+    root["required"] = json!(["q", "kind", "imag"]);
     let natural = sub(json!({"frequency_hz": num, "eigenvalue": num, "translations": vec3s}));
     let mode = sub(json!({
         "model": int, "box_angles": {"type": "array", "items": num}, "translations": vec3s,
@@ -824,6 +834,7 @@ impl McapObserver {
                             q: x.q,
                             kind: x.kind.clone(),
                             imag: x.imag,
+                            converged: x.converged,
                         })
                         .collect(),
                     mode,

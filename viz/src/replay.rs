@@ -473,6 +473,7 @@ pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
                     q: x.q,
                     kind: x.kind.clone(),
                     imag: x.imag,
+                    converged: x.converged,
                 })
                 .collect(),
             mode,

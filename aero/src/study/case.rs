@@ -333,8 +333,10 @@ fn solve_case(
             q: x.q,
             kind: kind_name(x.kind).into(),
             imag: x.imag,
+            converged: x.converged,
         })
         .collect();
+    // A root that failed its residual check is listed, flagged, never the divergence root.
     let Some(root) = roots.divergence().next() else {
         return Ok(());
     };

@@ -1,4 +1,4 @@
-//! Parametric divergence studies: a study file (TOML, [`file`]) names a model source, case
+//! Parametric divergence studies: a study file (TOML, [`file`](mod@file)) names a model source, case
 //! groups swept over any parameter, the flight condition and the outputs; the runner solves
 //! every case in parallel and reports to an [`Observer`](wingdiv_core::results::Observer).
 //!
@@ -48,6 +48,9 @@ pub struct StudyError {
     pub messages: Vec<String>,
 }
 
+/// The largest study file [`Study::read`] reads (16 MiB: study files are a few kB).
+pub const MAX_STUDY_BYTES: u64 = 16 << 20;
+
 /// A parsed, checked study.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -86,10 +89,56 @@ pub fn thesis() -> Result<Study, StudyError> {
 
 impl Study {
     /// Read a study file.
+    ///
+    /// Only a regular file of at most [`MAX_STUDY_BYTES`] is read (a device such as
+    /// `/dev/zero` or a FIFO is refused, not read forever); text that is not UTF-8 is an error
+    /// naming the line and column of the first bad byte.
     pub fn read(path: &Path) -> Result<Study, StudyError> {
-        let text = std::fs::read_to_string(path).map_err(|e| StudyError {
+        let fail = |m: String| StudyError {
             file: path.display().to_string(),
-            messages: vec![format!("cannot read it: {e}")],
+            messages: vec![m],
+        };
+        let meta = std::fs::metadata(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
+        if !meta.is_file() {
+            return Err(fail(
+                "cannot read it: it is not a regular file (a directory, device or pipe); give a study \
+                 TOML file"
+                    .into(),
+            ));
+        }
+        if meta.len() > MAX_STUDY_BYTES {
+            return Err(fail(format!(
+                "cannot read it: the file has {} bytes; a study file is at most {MAX_STUDY_BYTES} bytes",
+                meta.len()
+            )));
+        }
+        let mut bytes = Vec::new();
+        {
+            use std::io::Read;
+            let f = std::fs::File::open(path).map_err(|e| fail(format!("cannot read it: {e}")))?;
+            // The size may change after the check: never read more than the limit (plus one
+            // byte to tell).
+            f.take(MAX_STUDY_BYTES + 1)
+                .read_to_end(&mut bytes)
+                .map_err(|e| fail(format!("cannot read it: {e}")))?;
+        }
+        if bytes.len() as u64 > MAX_STUDY_BYTES {
+            return Err(fail(format!(
+                "cannot read it: the file grew past {MAX_STUDY_BYTES} bytes while being read"
+            )));
+        }
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let good = e.utf8_error().valid_up_to();
+            let head = &e.as_bytes()[..good];
+            let line = head.iter().filter(|&&b| b == b'\n').count() + 1;
+            let start = head.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            // Column in characters of the valid text before the bad byte, 1-based.
+            let column = std::str::from_utf8(&head[start..]).map_or(1, |t| t.chars().count() + 1);
+            fail(format!(
+                "line {line}, column {column}: byte 0x{:02x} (offset {good}) is not UTF-8; save the \
+                 study file as UTF-8 text",
+                e.as_bytes().get(good).copied().unwrap_or(0)
+            ))
         })?;
         let dir = path.parent().unwrap_or(Path::new("."));
         let mut s = Study::parse(&text, &path.display().to_string(), dir)?;

@@ -133,6 +133,25 @@ fn run_here(study: &Study, options: &RunOptions, done: &[CaseResult], observer: 
     if failed > 0 {
         observer.event(&Event::Warning(&format!("{failed} of {} cases failed", results.len())));
     }
+    // Roots that failed their residual check are kept in the results (flagged), never taken
+    // as q_D; say so once per case.
+    for r in &results {
+        let flagged: Vec<String> = r
+            .roots
+            .iter()
+            .filter(|x| !x.converged)
+            .map(|x| format!("{:.6e}", x.q))
+            .collect();
+        if !flagged.is_empty() {
+            observer.event(&Event::Warning(&format!(
+                "case {} ({}): {} root(s) failed the residual check and are flagged, not used as q_D: q = {}",
+                r.index,
+                r.case,
+                flagged.len(),
+                flagged.join(", ")
+            )));
+        }
+    }
     let summary = StudySummary {
         info: study.info.clone(),
         claims: claims::evaluate(&results),

@@ -42,31 +42,71 @@ pub fn write_atomic_with(path: &Path, fill: impl FnOnce(&mut dyn Write) -> Resul
     Ok(())
 }
 
-fn write_disp(w: &mut dyn Write, u: &Displacements) -> Result<()> {
-    w.write_all(b"[")?;
-    for (k, n) in u.nodes().iter().enumerate() {
-        let (t, r) = (u.translation(*n), u.rotation(*n));
+/// One subcase's displacement list as JSON text.
+fn disp_text(u: &Displacements) -> String {
+    use std::fmt::Write as _;
+    // About 140 characters a node.
+    let mut s = String::with_capacity(2 + 140 * u.nodes().len());
+    s.push('[');
+    // The values are 6 per node in node order: read them in place rather than looking each
+    // node up again.
+    for (k, (n, v)) in u.nodes().iter().zip(u.values.chunks_exact(6)).enumerate() {
         let sep = if k > 0 { "," } else { "" };
-        write!(
-            w,
+        // Writing to a String cannot fail.
+        let _ = write!(
+            s,
             "{sep}\n    {{\"grid\": {}, \"t\": [{:e}, {:e}, {:e}], \"r\": [{:e}, {:e}, {:e}]}}",
-            n.0, t[0], t[1], t[2], r[0], r[1], r[2]
-        )?;
+            n.0, v[0], v[1], v[2], v[3], v[4], v[5]
+        );
     }
-    w.write_all(b"]")?;
-    Ok(())
+    s.push(']');
+    s
 }
 
 /// Stream the static results as
 /// `{"subcases": [{"id", "displacements": [{"grid", "t", "r"}]}]}` without building them
-/// in memory (100 subcases of a 100,000-DOF model are half a gigabyte of text).
+/// all in memory (100 subcases of a 100,000-DOF model are half a gigabyte of text): the
+/// subcases are formatted a few at a time, one per thread, and written in order (the text is
+/// the same whatever the number of threads).
 pub fn write_static_json(w: &mut dyn Write, results: &[(u32, Displacements)]) -> Result<()> {
+    let t0 = std::time::Instant::now();
+    write_static_json_inner(w, results)?;
+    if std::env::var_os("WINGDIV_TIMING").is_some() {
+        eprintln!("timing: output: static JSON: {:.3} s", t0.elapsed().as_secs_f64());
+    }
+    Ok(())
+}
+
+fn write_static_json_inner(w: &mut dyn Write, results: &[(u32, Displacements)]) -> Result<()> {
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 8);
     w.write_all(b"{\"subcases\": [")?;
-    for (k, (id, u)) in results.iter().enumerate() {
-        let sep = if k > 0 { "," } else { "" };
-        write!(w, "{sep}\n  {{\"id\": {id}, \"displacements\": ")?;
-        write_disp(w, u)?;
-        w.write_all(b"}")?;
+    let mut k = 0usize;
+    for batch in results.chunks(threads) {
+        let texts: Vec<String> = std::thread::scope(|sc| {
+            // A subcase whose thread cannot be started is formatted here instead.
+            let handles: Vec<_> = batch
+                .iter()
+                .skip(1)
+                .map(|(_, u)| std::thread::Builder::new().spawn_scoped(sc, move || disp_text(u)).ok())
+                .collect();
+            let mut texts = vec![disp_text(&batch[0].1)];
+            for (h, (_, u)) in handles.into_iter().zip(&batch[1..]) {
+                texts.push(match h {
+                    Some(h) => h
+                        .join()
+                        .map_err(|_| anyhow::anyhow!("formatting the displacements failed"))?,
+                    None => disp_text(u),
+                });
+            }
+            Ok::<_, anyhow::Error>(texts)
+        })?;
+        for ((id, _), text) in batch.iter().zip(texts) {
+            let sep = if k > 0 { "," } else { "" };
+            write!(w, "{sep}\n  {{\"id\": {id}, \"displacements\": ")?;
+            w.write_all(text.as_bytes())?;
+            w.write_all(b"}")?;
+            k += 1;
+        }
     }
     w.write_all(b"\n]}\n")?;
     Ok(())

@@ -67,6 +67,36 @@ impl SparseSym {
         }
     }
 
+    /// The principal submatrix on the kept indices: `new_of_old[i]` is the new index of `i`,
+    /// or `usize::MAX` to drop it; the kept new indices must increase with the old ones and
+    /// number `n`. Values are copied, not recomputed.
+    pub fn restrict(&self, new_of_old: &[usize], n: usize) -> SparseSym {
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::with_capacity(self.row_idx.len());
+        let mut values = Vec::with_capacity(self.values.len());
+        col_ptr.push(0);
+        for j in 0..self.n {
+            if new_of_old[j] == usize::MAX {
+                continue;
+            }
+            for p in self.col_ptr[j]..self.col_ptr[j + 1] {
+                let i = new_of_old[self.row_idx[p]];
+                if i != usize::MAX {
+                    row_idx.push(i);
+                    values.push(self.values[p]);
+                }
+            }
+            col_ptr.push(row_idx.len());
+        }
+        debug_assert_eq!(col_ptr.len(), n + 1);
+        SparseSym {
+            n,
+            col_ptr,
+            row_idx,
+            values,
+        }
+    }
+
     /// A copy with the same pattern and `self - s * other` as values (same pattern required).
     pub fn shifted(&self, s: f64, other: &SparseSym) -> SparseSym {
         let mut out = self.clone();
@@ -152,6 +182,16 @@ impl Assembler {
                 row_idx,
                 values: vec![0.0; nnz],
             },
+        }
+    }
+
+    /// The assembler of a map that constrains some of this one's f-set DOFs more (see
+    /// [`SparseSym::restrict`] for `new_of_old`): the element DOFs are g indices and stay, the
+    /// pattern is restricted (the same pattern [`Assembler::new`] builds for that map).
+    pub fn restrict(self, new_of_old: &[usize], n: usize) -> Assembler {
+        Assembler {
+            pattern: self.pattern.restrict(new_of_old, n),
+            ..self
         }
     }
 

@@ -203,17 +203,30 @@ impl DofMap {
             resolved[g] = Some(r);
             Ok(())
         }
-        for g in 0..ng {
-            resolve(g, &status, &f_index, &mpcs, &node_index, &mut resolved, &mut visiting)?;
+        // Free and constrained DOFs resolve to themselves and their value: only the dependent
+        // ones need the recursion (in g order, so a cycle is reported as before).
+        for (g, s) in status.iter().enumerate() {
+            if matches!(s, Status::Dependent(_)) {
+                resolve(g, &status, &f_index, &mpcs, &node_index, &mut resolved, &mut visiting)?;
+            }
         }
         let mut offsets = Vec::with_capacity(ng + 1);
         let mut terms = Vec::with_capacity(ng);
         let mut constant = Vec::with_capacity(ng);
         offsets.push(0);
-        for r in resolved {
-            let (t, c) = r.unwrap_or_default();
-            terms.extend(t);
-            constant.push(c);
+        for (g, s) in status.iter().enumerate() {
+            match s {
+                Status::Free => {
+                    terms.push((f_index[g], 1.0));
+                    constant.push(0.0);
+                }
+                Status::Fixed(v, _) => constant.push(*v),
+                Status::Dependent(_) => {
+                    let (t, c) = resolved[g].take().unwrap_or_default();
+                    terms.extend(t);
+                    constant.push(c);
+                }
+            }
             offsets.push(terms.len());
         }
         Ok(DofMap {

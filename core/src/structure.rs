@@ -150,8 +150,9 @@ fn pivot_error(map: &DofMap, p: PivotProblem) -> SolveError {
 impl Structure {
     /// Build, constrain, assemble and factor.
     pub fn new(model: &Model, options: &SolveOptions) -> Result<Structure, SolveError> {
+        let timer = StageTimer::from_env();
         let geometry = model.geometry()?;
-        let elements = model.build_elements(&geometry)?;
+        let elements = build_elements(model, &geometry)?;
         let mut fixed: Vec<usize> = Vec::new();
         for d in &options.reference_dofs {
             let ni = model
@@ -161,9 +162,12 @@ impl Structure {
                 .ok_or_else(|| SolveError::Request(format!("reference DOF {d}: the grid is not defined")))?;
             fixed.push(6 * ni + d.dof.index());
         }
+        timer.lap("geometry and elements");
         let mut map = DofMap::new(model, options.spc_set, options.mpc_set, &fixed)?;
         let mut assembler = Assembler::new(&map, &elements, &geometry);
+        timer.lap("DOF map and pattern");
         let (mut k, mut enforced_load) = assembler.assemble(&map, &elements, MatrixKind::Stiffness);
+        timer.lap("assembly");
         let mut autospc = Vec::new();
         if options.autospc {
             let auto = find_singular_dofs(&map, &k, options.autospc_eps);
@@ -171,12 +175,14 @@ impl Structure {
                 autospc = auto.iter().map(|g| map.dof_ref(*g)).collect();
                 let mut all = fixed.clone();
                 all.extend(&auto);
-                map = DofMap::new(model, options.spc_set, options.mpc_set, &all)?;
-                assembler = Assembler::new(&map, &elements, &geometry);
-                (k, enforced_load) = assembler.assemble(&map, &elements, MatrixKind::Stiffness);
+                let reduced = DofMap::new(model, options.spc_set, options.mpc_set, &all)?;
+                (assembler, k, enforced_load) = reduce_autospc(&map, &reduced, assembler, &k, &enforced_load);
+                map = reduced;
             }
+            timer.lap("AUTOSPC");
         }
         let factor = Factor::new(&k, options.max_ratio, true).map_err(|p| pivot_error(&map, p))?;
+        timer.lap("factor");
         let node_index = Arc::new(map.nodes.iter().enumerate().map(|(i, n)| (*n, i)).collect());
         Ok(Structure {
             map,
@@ -269,6 +275,7 @@ impl Structure {
 
     /// Solve for g-set load vectors (one per column); returns g-set displacements.
     pub fn solve_loads(&self, loads_g: &[Vec<f64>]) -> Vec<Displacements> {
+        let timer = StageTimer::from_env();
         let nf = self.map.n_f();
         let mut out = Vec::with_capacity(loads_g.len());
         for chunk in loads_g.chunks(64) {
@@ -285,6 +292,7 @@ impl Structure {
                 out.push(self.displacements(self.map.expand(&uf, true)));
             }
         }
+        timer.lap(&format!("solve {} load vectors", loads_g.len()));
         out
     }
 
@@ -443,6 +451,89 @@ impl Structure {
     }
 }
 
+/// [`Model::build_elements`] with the elements built in parallel (building a shell element
+/// computes its stiffness, so this is a large part of `Structure::new`). The elements come
+/// back in the same order and are the same to the bit; if any card has a problem, the serial
+/// build runs instead and reports every problem exactly as it does.
+fn build_elements(model: &Model, geometry: &Geometry) -> Result<Vec<Box<dyn Element>>, ModelError> {
+    use rayon::prelude::*;
+    let ctx = crate::element::BuildContext { model, geometry };
+    let cards: Vec<&crate::card::Card> = model.elements.values().collect();
+    let built: Option<Vec<Box<dyn Element>>> = cards
+        .par_iter()
+        .map(|c| {
+            let t = crate::element::registry::element_type(&c.name)?;
+            let e = (t.build)(c, &ctx).ok()?;
+            let nodes = e.nodes();
+            let ok = nodes.iter().all(|n| model.nodes.contains_key(n))
+                && (0..nodes.len()).all(|a| !nodes[..a].contains(&nodes[a]));
+            ok.then_some(e)
+        })
+        .collect();
+    match built {
+        Some(v) => Ok(v),
+        None => model.build_elements(geometry),
+    }
+}
+
+/// Stage times of [`Structure::new`] on stderr when `WINGDIV_TIMING` is set (profiling aid;
+/// off by default and free when off).
+struct StageTimer {
+    start: Option<std::cell::Cell<std::time::Instant>>,
+}
+
+impl StageTimer {
+    fn from_env() -> StageTimer {
+        StageTimer {
+            start: std::env::var_os("WINGDIV_TIMING").map(|_| std::cell::Cell::new(std::time::Instant::now())),
+        }
+    }
+
+    fn lap(&self, what: &str) {
+        if let Some(t) = &self.start {
+            let now = std::time::Instant::now();
+            eprintln!("timing: structure: {what}: {:.3} s", (now - t.get()).as_secs_f64());
+            t.set(now);
+        }
+    }
+}
+
+/// The AUTOSPC-reduced system from the first assembly: the rows and columns of the DOFs that
+/// `reduced` constrains beyond `full` are dropped from the assembled stiffness, the enforced
+/// load and the pattern.
+///
+/// This equals a re-assembly through `reduced` to the bit: AUTOSPC only constrains plain free
+/// DOFs (each maps to itself alone), so every entry that survives collects the same element
+/// contributions in the same order (the scatter order is fixed), and an MPC that referred to a
+/// dropped DOF loses only that term (its other coefficients are accumulated in the same order).
+fn reduce_autospc(
+    full: &DofMap,
+    reduced: &DofMap,
+    assembler: Assembler,
+    k: &SparseSym,
+    enforced: &[f64],
+) -> (Assembler, SparseSym, Vec<f64>) {
+    // New f index of each old f index (usize::MAX where dropped); both f-sets are in g order,
+    // so the new indices increase with the old.
+    let mut f_of_g = vec![usize::MAX; full.n_g()];
+    for (f, g) in reduced.f_to_g.iter().enumerate() {
+        f_of_g[*g] = f;
+    }
+    let new_of_old: Vec<usize> = full.f_to_g.iter().map(|g| f_of_g[*g]).collect();
+    let n = reduced.n_f();
+    let enforced_r: Vec<f64> = enforced
+        .iter()
+        .zip(&new_of_old)
+        .filter(|(_, f)| **f != usize::MAX)
+        .map(|(v, _)| *v)
+        .collect();
+    (
+        assembler.restrict(&new_of_old, n),
+        k.restrict(&new_of_old, n),
+        enforced_r,
+    )
+}
+
 /// DOFs with no stiffness: per node, the 3x3 translation and rotation blocks of the free DOFs
 /// are checked; each eigen-direction below `eps` times the block's largest eigenvalue (or a
 /// block of zeros) constrains the free DOF most aligned with it.
@@ -488,4 +579,211 @@ fn find_singular_dofs(map: &DofMap, k: &SparseSym, eps: f64) -> Vec<usize> {
     }
     out.sort_unstable();
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::card::{Card, Field};
+    use crate::element::BuildContext;
+    use crate::generate::bannerman::{BannermanWing, WingDimensions};
+    use crate::ids::ElementId;
+
+    /// `CTSTBAR EID G1 G2`: an axial spring along G1-G2 and a torsion spring about the fixed
+    /// axis (1, 0.5, 0): every node's rotation block has rank one, so AUTOSPC constrains two
+    /// rotations of each node.
+    #[derive(Debug)]
+    struct TestBar {
+        id: ElementId,
+        nodes: [NodeId; 2],
+        axis: Vector3<f64>,
+    }
+
+    impl Element for TestBar {
+        fn id(&self) -> ElementId {
+            self.id
+        }
+        fn card(&self) -> &'static str {
+            "CTSTBAR"
+        }
+        fn nodes(&self) -> &[NodeId] {
+            &self.nodes
+        }
+        fn stiffness(&self, k: &mut DMatrix<f64>) {
+            let w = Vector3::new(1.0, 0.5, 0.0);
+            for (a, b, s) in [(0, 0, 1.0), (6, 6, 1.0), (0, 6, -1.0), (6, 0, -1.0)] {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        k[(a + i, b + j)] += s * 1.0e6 * self.axis[i] * self.axis[j];
+                        k[(a + 3 + i, b + 3 + j)] += s * 3.0e4 * w[i] * w[j];
+                    }
+                }
+            }
+        }
+    }
+
+    fn build(c: &Card, ctx: &BuildContext<'_>) -> Result<Box<dyn Element>, ModelError> {
+        let nodes = [NodeId(c.id_field(2, "G1")?), NodeId(c.id_field(3, "G2")?)];
+        let d = ctx.position(c, nodes[1])? - ctx.position(c, nodes[0])?;
+        Ok(Box::new(TestBar {
+            id: ElementId(c.id_field(1, "EID")?),
+            nodes,
+            axis: d / d.norm(),
+        }))
+    }
+
+    crate::register_element! {
+        crate::ElementType { card: "CTSTBAR", properties: &[], summary: "test bar (structure.rs)", build }
+    }
+
+    /// The refined thesis wing (2 x 2 per bay) with its skins, webs and rods replaced by test
+    /// bars along their edges (and the quads' diagonals), the root clamp, an enforced
+    /// displacement and MPC set 5 that refers to DOFs AUTOSPC constrains.
+    fn wing_model() -> Model {
+        let dims = WingDimensions {
+            span_subdiv: 2,
+            chord_subdiv: 2,
+            ..WingDimensions::default()
+        };
+        let cards = BannermanWing::default().refined_cards(&dims);
+        let mut m = Model::new();
+        let mut eid = 0i64;
+        let mut grids = Vec::new();
+        for c in cards {
+            let nodes: Vec<i64> = match c.name.as_str() {
+                "CQUAD4" | "CSHEAR" => (3..=6).filter_map(|i| c.int(i, "G").ok()).collect(),
+                "CROD" => (3..=4).filter_map(|i| c.int(i, "G").ok()).collect(),
+                _ => {
+                    if c.name == "GRID" {
+                        grids.push(c.int(1, "ID").expect("grid id"));
+                    }
+                    m.add_card(c).expect("generated card");
+                    continue;
+                }
+            };
+            let mut pairs: Vec<(i64, i64)> = (0..nodes.len())
+                .map(|a| (nodes[a], nodes[(a + 1) % nodes.len()]))
+                .collect();
+            if nodes.len() == 4 {
+                pairs.push((nodes[0], nodes[2]));
+            } else {
+                pairs.truncate(1);
+            }
+            for (a, b) in pairs {
+                eid += 1;
+                m.add_card(crate::card!("CTSTBAR", [eid, a, b])).expect("test bar");
+            }
+        }
+        let (g1, g2, g3) = (grids[grids.len() / 2], grids[grids.len() / 3], grids[grids.len() - 1]);
+        m.add_card(crate::card!("SPC", [1, g3, 3, 0.01])).expect("spc");
+        // u(g1, 6) = 0.5 u(g2, 6) - 0.25 u(g2, 1): R3 carries no stiffness (at g1 too, so the
+        // MPC gives g2's R3 none), so AUTOSPC constrains R3 of g2.
+        m.add_card(Card::new(
+            "MPC",
+            vec![
+                Field::Int(5),
+                Field::Int(g1),
+                Field::Int(6),
+                Field::Real(1.0),
+                Field::Int(g2),
+                Field::Int(6),
+                Field::Real(-0.5),
+                Field::Blank,
+                Field::Blank,
+                Field::Int(g2),
+                Field::Int(1),
+                Field::Real(0.25),
+            ],
+            crate::Source::generated("<test>"),
+        ))
+        .expect("mpc");
+        m
+    }
+
+    /// The parallel element build gives the serial build's elements, in order, to the bit;
+    /// a problem gives the serial build's errors.
+    #[test]
+    fn parallel_element_build_equals_serial() {
+        let model = wing_model();
+        let geometry = model.geometry().expect("geometry");
+        let serial = model.build_elements(&geometry).expect("serial");
+        let parallel = build_elements(&model, &geometry).expect("parallel");
+        assert_eq!(serial.len(), parallel.len());
+        for (a, b) in serial.iter().zip(&parallel) {
+            assert_eq!((a.id(), a.nodes()), (b.id(), b.nodes()));
+            let (mut ka, mut kb) = (DMatrix::zeros(12, 12), DMatrix::zeros(12, 12));
+            a.stiffness(&mut ka);
+            b.stiffness(&mut kb);
+            assert_eq!(bits(ka.as_slice()), bits(kb.as_slice()));
+        }
+        let mut bad = wing_model();
+        bad.add_card(crate::card!("CTSTBAR", [999_999, 1, 987_654]))
+            .expect("card");
+        bad.add_card(crate::card!("CTSTBAR", [999_998, 1, 1])).expect("card");
+        let g = bad.geometry().expect("geometry");
+        let (e1, e2) = (build_elements(&bad, &g).err(), bad.build_elements(&g).err());
+        assert!(e1.is_some());
+        assert_eq!(e1.map(|e| e.to_string()), e2.map(|e| e.to_string()));
+    }
+
+    fn bits(v: &[f64]) -> Vec<u64> {
+        v.iter().map(|x| x.to_bits()).collect()
+    }
+
+    /// The AUTOSPC-reduced system taken from the first assembly equals a second full assembly
+    /// through the reduced DOF map (what `Structure::new` did before) bit for bit: stiffness
+    /// pattern and values, the enforced-displacement load, the kept assembler, and the solution.
+    #[test]
+    fn autospc_reduction_equals_reassembly() {
+        let model = wing_model();
+        let geometry = model.geometry().expect("geometry");
+        let elements = model.build_elements(&geometry).expect("elements");
+        let options = SolveOptions {
+            spc_set: Some(1),
+            mpc_set: Some(5),
+            ..SolveOptions::default()
+        };
+        let map = DofMap::new(&model, options.spc_set, options.mpc_set, &[]).expect("map");
+        let assembler = Assembler::new(&map, &elements, &geometry);
+        let (k, enforced) = assembler.assemble(&map, &elements, MatrixKind::Stiffness);
+        let auto = find_singular_dofs(&map, &k, options.autospc_eps);
+        assert!(auto.len() > model.nodes.len(), "AUTOSPC constrains {} DOFs", auto.len());
+        let reduced = DofMap::new(&model, options.spc_set, options.mpc_set, &auto).expect("reduced map");
+        // The MPC's dependent DOF lost its R3 term to AUTOSPC.
+        assert!(map.terms(reduced.dependent[0]).len() > reduced.terms(reduced.dependent[0]).len());
+        assert!(enforced.iter().any(|v| *v != 0.0));
+
+        // Old path: build and assemble again through the reduced map.
+        let old_assembler = Assembler::new(&reduced, &elements, &geometry);
+        let (k_old, e_old) = old_assembler.assemble(&reduced, &elements, MatrixKind::Stiffness);
+        // New path.
+        let (new_assembler, k_new, e_new) = reduce_autospc(&map, &reduced, assembler, &k, &enforced);
+        assert_eq!(k_new.n, k_old.n);
+        assert_eq!(k_new.col_ptr, k_old.col_ptr);
+        assert_eq!(k_new.row_idx, k_old.row_idx);
+        assert_eq!(bits(&k_new.values), bits(&k_old.values));
+        assert_eq!(bits(&e_new), bits(&e_old));
+        // The restricted assembler (kept for mass matrices) assembles the same matrices.
+        let (k_again, e_again) = new_assembler.assemble(&reduced, &elements, MatrixKind::Stiffness);
+        assert_eq!(k_again.row_idx, k_old.row_idx);
+        assert_eq!(bits(&k_again.values), bits(&k_old.values));
+        assert_eq!(bits(&e_again), bits(&e_old));
+
+        // And through Structure::new: the same factor, so the same displacements.
+        let s = Structure::new(&model, &options).expect("structure");
+        assert_eq!(s.autospc.len(), auto.len());
+        assert_eq!(bits(&s.k.values), bits(&k_old.values));
+        let p: Vec<f64> = (0..reduced.n_g()).map(|g| ((g % 7) as f64 - 3.0) * 1.0e-3).collect();
+        let factor = Factor::new(&k_old, options.max_ratio, true).expect("factor");
+        let pf = reduced.reduce(&p);
+        let mut b = Mat::<f64>::zeros(reduced.n_f(), 1);
+        for i in 0..reduced.n_f() {
+            b[(i, 0)] = pf[i] - e_old[i];
+        }
+        factor.solve_in_place(b.as_mut());
+        let uf: Vec<f64> = (0..reduced.n_f()).map(|i| b[(i, 0)]).collect();
+        let u_old = reduced.expand(&uf, true);
+        let u_new = s.solve_loads(&[p]);
+        assert_eq!(bits(&u_new[0].values), bits(&u_old));
+    }
 }

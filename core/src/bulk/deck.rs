@@ -100,8 +100,19 @@ pub struct LoadedDeck {
 impl Deck {
     /// Read a deck from a file (executive, case control, bulk data).
     pub fn read(path: &Path) -> Result<Deck, ReadError> {
+        let t0 = std::time::Instant::now();
         let text = read_text(path, &Source::new(path.display().to_string(), 0))?;
-        Deck::parse(&text, path)
+        let t1 = std::time::Instant::now();
+        let deck = Deck::parse(&text, path);
+        if std::env::var_os("WINGDIV_TIMING").is_some() {
+            let t2 = std::time::Instant::now();
+            eprintln!(
+                "timing: deck: read file: {:.3} s, parse cards: {:.3} s",
+                (t1 - t0).as_secs_f64(),
+                (t2 - t1).as_secs_f64()
+            );
+        }
+        deck
     }
 
     /// Parse deck text that came from `path` (used for messages and relative includes).
@@ -192,6 +203,15 @@ impl Deck {
 
     /// Build the model from the cards, reporting every problem together.
     pub fn into_model(self, options: ReadOptions) -> Result<LoadedDeck, ModelError> {
+        let t0 = std::time::Instant::now();
+        let out = self.into_model_inner(options);
+        if std::env::var_os("WINGDIV_TIMING").is_some() {
+            eprintln!("timing: deck: build model: {:.3} s", t0.elapsed().as_secs_f64());
+        }
+        out
+    }
+
+    fn into_model_inner(self, options: ReadOptions) -> Result<LoadedDeck, ModelError> {
         let mut model = Model::new();
         let mut errors = Vec::new();
         let mut unknown: BTreeMap<String, usize> = BTreeMap::new();
@@ -399,12 +419,13 @@ fn read_bulk(
             continue;
         }
         let t = raw.split('$').next().unwrap_or("").trim();
-        let u = t.to_ascii_uppercase();
-        if u.starts_with("ENDDATA") {
+        let starts =
+            |word: &str| t.len() >= word.len() && t.as_bytes()[..word.len()].eq_ignore_ascii_case(word.as_bytes());
+        if starts("ENDDATA") {
             *ended = true;
             break;
         }
-        if u.starts_with("INCLUDE") {
+        if starts("INCLUDE") {
             lexer.finish();
             let src = Source {
                 file: file.clone(),

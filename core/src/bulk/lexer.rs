@@ -51,6 +51,10 @@ struct Line {
 }
 
 fn expand_tabs(s: &str) -> String {
+    if s.is_ascii() && !s.contains('\t') {
+        // The common case: the first 96 characters, as the loop below keeps them.
+        return s[..s.len().min(96)].to_string();
+    }
     // Only the first 80 columns hold fields: stop there, so that a line of a million tabs
     // costs no more than a short one.
     let mut out = String::with_capacity(s.len().min(96));
@@ -72,6 +76,11 @@ fn expand_tabs(s: &str) -> String {
 }
 
 fn columns(s: &str, start: usize, width: usize) -> String {
+    if s.is_ascii() {
+        // Characters are bytes: slice instead of collecting.
+        let end = (start + width).min(s.len());
+        return s.get(start.min(end)..end).unwrap_or("").trim().to_string();
+    }
     s.chars().skip(start).take(width).collect::<String>().trim().to_string()
 }
 

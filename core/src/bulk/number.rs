@@ -10,11 +10,11 @@ pub fn parse_field(text: &str) -> Result<Field, String> {
         return Ok(Field::Blank);
     }
     let first = t.as_bytes()[0];
-    let up = t.to_ascii_uppercase();
-    if matches!(
-        up.trim_start_matches(['+', '-']),
-        "NAN" | "INF" | "INFINITY" | "NAN.0" | "INF." | "INF.0"
-    ) {
+    let unsigned = t.trim_start_matches(['+', '-']);
+    if ["NAN", "INF", "INFINITY", "NAN.0", "INF.", "INF.0"]
+        .iter()
+        .any(|w| unsigned.eq_ignore_ascii_case(w))
+    {
         return Err(format!(
             "'{t}' is not a finite number (NaN and infinity are not allowed)"
         ));
@@ -40,6 +40,18 @@ pub fn parse_field(text: &str) -> Result<Field, String> {
 
 /// Parse a Nastran real.
 pub fn parse_real(t: &str) -> Result<f64, String> {
+    // Plain decimals (`-25.03`, `.5`, `7.`) read as they stand: what the general path below
+    // does with them too, without its copies.
+    let digits = t.strip_prefix(['+', '-']).unwrap_or(t);
+    if digits.contains('.') && digits.bytes().all(|b| b.is_ascii_digit() || b == b'.') {
+        let v: f64 = digits
+            .parse()
+            .map_err(|_| format!("'{t}' is not a valid real number"))?;
+        if !v.is_finite() {
+            return Err(format!("real '{t}' overflows a double (|x| < 1.8e308)"));
+        }
+        return Ok(if t.starts_with('-') { -v } else { v });
+    }
     let up = t.to_ascii_uppercase().replace('D', "E");
     let (sign, rest) = match up.as_bytes().first() {
         Some(b'-') => ("-", &up[1..]),

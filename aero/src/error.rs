@@ -117,7 +117,12 @@ pub fn toml_class(message: &str) -> ErrorClass {
         "not a numeric parameter",
     ]) {
         ErrorClass::UnknownKey
-    } else if has(&["not valid utf-8", "did not contain valid utf-8", "invalid utf-8"]) {
+    } else if has(&[
+        "not valid utf-8",
+        "did not contain valid utf-8",
+        "invalid utf-8",
+        "is not utf-8",
+    ]) {
         ErrorClass::Encoding
     } else if has(&["cannot read", "no such file", "os error"]) {
         ErrorClass::Io

@@ -793,7 +793,7 @@ fn markdown(v: &Value, out: &Path) -> String {
     md += "\n## Structure ladder\n\nThe thesis wing refined r x r per bay (aluminum CQUAD4, 30 deg forward \
            sweep), with a 24 x 5 = 120-box vortex lattice: generation (cards to model), assembly \
            (geometry, elements in parallel, DOF map, pattern and values: one pass), structure \
-           (`Structure::new`: assembly, AUTOSPC, assembly again, factorisation), factorisation (sparse LDL^T, AMD), spline (thesis \
+           (`Structure::new`: elements, one assembly, AUTOSPC, the reduced system cut from it, factorisation), factorisation (sparse LDL^T, AMD), spline (thesis \
            indirect), flexibility (`G C D^T`, 120 right-hand sides in blocks of 64 on one factor), \
            influence (AIC and force matrix), eigen (Krylov-Schur on the formed product), and the \
            dense eigendecomposition for comparison.\n\n";
@@ -864,10 +864,11 @@ const NOTES: &str = "## Reading the numbers
   8 GiB, two thirds of it the factor (`factor nnz` column, 8 bytes an entry), held twice at
   the factorisation stage of this benchmark (the structure's own and the stand-alone timing
   copy).
-- **`Structure::new` assembles twice** whenever AUTOSPC constrains anything (the rotations of
-  these membrane-dominated skins): the DOF map, the pattern and the values are built again
-  after the singular DOFs are found. Building the second map by removing DOFs from the first
-  would save one assembly (`structure` less `factorisation` is two assemblies).
+- **`Structure::new` assembles once**: after AUTOSPC finds the singular DOFs (the rotations
+  of these membrane-dominated skins) the reduced system is cut from the first assembly,
+  bit-identical to assembling again (tested in `core/src/structure.rs`). What remains
+  serial is the deck reader's validation, which builds every element once more
+  (`Model::build_elements`).
 - **Lattice.** The influence matrix (Biot-Savart assembly in parallel plus the dense LU, n^2
   and n^3) dominates from a few thousand boxes on. The matrix-free Krylov-Schur eigen stage
   needs 24 to 60 products; each costs one LU solve with the influence matrix and one sparse
@@ -884,7 +885,8 @@ fn comparison_text(c: &Value) -> String {
     if let Some(s) = c.get("static_compare") {
         md += "### Static solve against MYSTRAN and NASTRAN-95 (same refined deck)\n\n";
         md += "From `tools/bench/static_compare.py` (`tools/bench/static_compare.json`): wall time of each \
-               solver's process on the same deck (read, solve, write results), best of the runs.\n\n";
+               solver's process on the same deck (read, solve, write results), median of 3 runs (every run's time is in the \
+               JSON); reading the results back for the comparison is not timed.\n\n";
         md += "| deck | DOFs | wingdiv | MYSTRAN | NASTRAN-95 | MYSTRAN / wingdiv | NASTRAN-95 / wingdiv | max rel. diff vs MYSTRAN |\n";
         md += "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n";
         for r in s.get("cases").and_then(Value::as_array).unwrap_or(&Vec::new()) {
@@ -927,12 +929,16 @@ fn comparison_text(c: &Value) -> String {
                     "met on every deck.".to_string()
                 } else {
                     format!(
-                        "missed by up to {:.1}x. The wingdiv time is the whole process: reading and \
-                         cross-referencing the deck, two assemblies (AUTOSPC finds the rotations without \
-                         stiffness after a first assembly and the DOF map and matrix are rebuilt), the \
-                         factorisation and writing 12 subcases of JSON; see the structure ladder for the \
-                         stages.",
-                        5.0 / worst
+                        "missed by up to {:.1}x ({} of {} decks at 5x or more). The wingdiv time is the \
+                         whole process: reading and cross-referencing the deck (the reader builds every \
+                         element once to validate the model, serially), building the structure (elements \
+                         in parallel, one assembly, AUTOSPC, the reduced system cut from the assembly), \
+                         the factorisation and writing 12 subcases of JSON. On the small decks both \
+                         programs take a fraction of a second and the run-to-run spread on this shared \
+                         2-core machine is about 20 %.",
+                        5.0 / worst,
+                        ratios.iter().filter(|&&x| x >= 5.0).count(),
+                        ratios.len()
                     )
                 }
             );

@@ -585,6 +585,15 @@ impl<'a> MatrixFreeSystem<'a> {
         })
     }
 
+    /// The box forces per unit dynamic pressure of box angles `x`: `Q x = 2 diag(w) (-A^-1 x)`.
+    pub fn forces(&self, x: &[f64]) -> Vec<f64> {
+        use faer::linalg::solvers::SolveCore;
+        let n = self.scale.len();
+        let mut b = Mat::<f64>::from_fn(n, 1, |i, _| x.get(i).copied().unwrap_or(0.0));
+        self.lu.solve_in_place_with_conj(faer::Conj::No, b.as_mut());
+        (0..n).map(|j| self.scale[j] * b[(j, 0)]).collect()
+    }
+
     /// The roots of smallest |q| by Krylov-Schur, with the iteration's statistics.
     pub fn roots(&self, options: &KrylovOptions) -> Result<(Roots, KrylovResult), AeroError> {
         let r = largest_eigenvalues(self, options)?;

@@ -7,6 +7,14 @@
 //!   roots of  q (G C D^T) Q x = x  (crate::divergence), the first NROOT reported
 //! ```
 //!
+//! Above [`crate::divergence::DENSE_MAX_BOXES`] boxes ([`DivergenceOptions::eigen`] =
+//! [`EigenMethod::Auto`], `WINGDIV_EIGEN=dense|krylov` overrides) the roots come from
+//! Krylov-Schur on [`MatrixFreeSystem`]: neither `G C D^T` nor `Q` is formed (the influence
+//! matrix' LU and the stiffness factor apply `M`), and the mode's forces are `Q x` by one LU
+//! solve. Same roots as the formed path (`tests/tests/divergence_deck_krylov.rs`: 3e-15); a
+//! 118,572-DOF, 2,160-box deck runs in about 4 s instead of about 35 s. `WINGDIV_TIMING` prints
+//! the stage times.
+//!
 //! Nastran solves the restrained problem `[K_ll - q Q_ll] u_l = 0` with the SUPORT DOFs in the
 //! r-set held: the reference DOFs are fixed here the same way
 //! ([`SolveOptions::reference_dofs`]).
@@ -33,7 +41,7 @@
 //! Boxes no spline covers (HA145C's root strip 4000) keep zero displacement and their forces
 //! are not applied to the structure, as in Nastran; each run lists them in its notes.
 
-use crate::divergence::{AeroelasticSystem, PowerIteration, Root, RootKind, Roots};
+use crate::divergence::{AeroelasticSystem, EigenMethod, MatrixFreeSystem, PowerIteration, Root, RootKind, Roots};
 use crate::error::AeroError;
 use crate::flow::{Flow, Symmetry};
 use crate::geometry::Lattice;
@@ -94,6 +102,11 @@ pub struct DivergenceOptions {
     pub power: Option<(usize, f64)>,
     /// Density for the divergence speed; `None`: the deck's AERO RHOREF (if any).
     pub rho: Option<f64>,
+    /// The eigensolver: [`EigenMethod::Auto`] (the default) is dense up to
+    /// [`crate::divergence::DENSE_MAX_BOXES`] boxes and matrix-free Krylov-Schur above
+    /// ([`MatrixFreeSystem`]: neither `G C D^T` nor the force matrix is formed), with
+    /// `WINGDIV_EIGEN=dense|krylov` overriding; the power iteration needs the formed matrix.
+    pub eigen: EigenMethod,
 }
 
 impl Default for DivergenceOptions {
@@ -105,6 +118,7 @@ impl Default for DivergenceOptions {
             box_points: BoxPoints::Centre,
             power: None,
             rho: None,
+            eigen: EigenMethod::Auto,
         }
     }
 }
@@ -137,8 +151,9 @@ pub struct RequestResult {
     pub roots: Vec<RootResult>,
     /// The power iteration, if asked for.
     pub power: Option<PowerIteration>,
-    /// The joined system (for responses and checks).
-    pub system: AeroelasticSystem,
+    /// The joined system (for responses and checks); `None` when the roots came from the
+    /// matrix-free Krylov-Schur path ([`DivergenceOptions::eigen`]), which forms no box matrix.
+    pub system: Option<AeroelasticSystem>,
 }
 
 impl RequestResult {
@@ -302,7 +317,31 @@ pub fn structural_mode(
     x: &[f64],
 ) -> Displacements {
     let f = q_matrix * DVector::from_column_slice(x);
-    let p = spline.transfer_forces(f.as_slice());
+    structural_mode_from_forces(structure, spline, f.as_slice())
+}
+
+/// The first `nroot` roots with their speeds and, for divergence roots, the structural mode.
+fn root_results(
+    roots: &[Root],
+    nroot: usize,
+    speed: &dyn Fn(&Root) -> Option<f64>,
+    mode: impl Fn(&Root) -> Displacements,
+) -> Vec<RootResult> {
+    roots
+        .iter()
+        .take(nroot)
+        .map(|root| RootResult {
+            speed: speed(root),
+            displacements: (root.kind == RootKind::Divergence).then(|| mode(root)),
+            root: root.clone(),
+        })
+        .collect()
+}
+
+/// The structural displacements under box forces `f` (a mode's `Q x`): `u = C D^T f`, largest
+/// entry +1.
+pub fn structural_mode_from_forces(structure: &Structure, spline: &SplineMatrix, f: &[f64]) -> Displacements {
+    let p = spline.transfer_forces(f);
     let mut u = structure.solve_loads(&[p]).pop().map(|d| d.values).unwrap_or_default();
     let (mut imax, mut vmax) = (0, 0.0);
     for (i, v) in u.iter().enumerate() {
@@ -343,8 +382,26 @@ fn strip_settings(aero: &AeroData, notes: &mut Vec<String>) -> Result<serde_json
     Ok(serde_json::json!({"sweep_correction": true}))
 }
 
+/// Stage times of [`run_deck`] on stderr when `WINGDIV_TIMING` is set (off by default).
+struct Timer(Option<std::cell::Cell<std::time::Instant>>);
+
+impl Timer {
+    fn from_env() -> Timer {
+        Timer(std::env::var_os("WINGDIV_TIMING").map(|_| std::cell::Cell::new(std::time::Instant::now())))
+    }
+
+    fn lap(&self, what: &str) {
+        if let Some(t) = &self.0 {
+            let now = std::time::Instant::now();
+            eprintln!("timing: divergence: {what}: {:.3} s", (now - t.get()).as_secs_f64());
+            t.set(now);
+        }
+    }
+}
+
 /// Run every DIVERG request of a deck (see the module documentation).
 pub fn run_deck(deck: &LoadedDeck, options: &DivergenceOptions) -> Result<DeckDivergence, NastranError> {
+    let timer = Timer::from_env();
     let model = &deck.model;
     let aero = AeroData::from_model(model)?;
     let geometry = model.geometry()?;
@@ -405,6 +462,7 @@ pub fn run_deck(deck: &LoadedDeck, options: &DivergenceOptions) -> Result<DeckDi
     let frame = crate::deck::aero_frame(&aero, &geometry)?;
     let basic = lattice.to_frame(&frame);
     let set = nastran_splines(&aero, &basic)?;
+    timer.lap("aero cards and lattice");
     let reference_dofs = suport_dofs(&aero);
     if !reference_dofs.is_empty() {
         notes.push(format!(
@@ -432,10 +490,12 @@ pub fn run_deck(deck: &LoadedDeck, options: &DivergenceOptions) -> Result<DeckDi
                 },
             )
             .map_err(|error| NastranError::Solve { subcase: *sub, error })?;
+            timer.lap("structure total");
             if !s.autospc.is_empty() {
                 notes.push(format!("subcase {sub}: AUTOSPC constrained {} DOFs", s.autospc.len()));
             }
             let (m, unsplined) = build_splines(&set, &s, &basic, options.box_points)?;
+            timer.lap("splines");
             if !unsplined.is_empty() && structures.is_empty() {
                 notes.push(format!(
                     "boxes {} are in no spline: they do not move and their forces are not applied (as in Nastran)",
@@ -446,43 +506,57 @@ pub fn run_deck(deck: &LoadedDeck, options: &DivergenceOptions) -> Result<DeckDi
         }
         let (structure, spline) = &structures[&key];
         let dv = &aero.divergs[&r.diverg.unwrap_or(0)];
+        let nroot = dv.nroot as usize;
+        let method = options.eigen.resolve(lattice.len());
         for &mach in &dv.machs {
             let flow = Flow {
                 mach,
                 symmetry,
                 ground_z: None,
             };
-            let q = match forces.get(&mach.to_bits()) {
-                Some(q) => q.clone(),
-                None => {
-                    // Errors about boxes get the panel card, file and line of each box.
-                    let q = aero_model
-                        .force_matrix(&lattice, &flow)
-                        .map_err(|e| crate::deck::locate(&aero, e))?;
-                    forces.insert(mach.to_bits(), q.clone());
-                    q
-                }
+            let speed = |root: &Root| match (root.kind == RootKind::Divergence, rho) {
+                (true, Some(rho)) if rho > 0.0 => Some((2.0 * root.q / rho).sqrt()),
+                _ => None,
             };
-            let system = AeroelasticSystem::new(structure, &spline.d, &spline.alpha, q.clone())?;
-            let all = system.roots()?;
-            let nroot = dv.nroot as usize;
-            let roots = all
-                .roots
-                .iter()
-                .take(nroot)
-                .map(|root| {
-                    let div = root.kind == RootKind::Divergence;
-                    RootResult {
-                        speed: match (div, rho) {
-                            (true, Some(rho)) if rho > 0.0 => Some((2.0 * root.q / rho).sqrt()),
-                            _ => None,
-                        },
-                        displacements: div.then(|| structural_mode(structure, spline, &q, &root.mode)),
-                        root: root.clone(),
+            let (all, roots, power, system) = if let (EigenMethod::Krylov(krylov), None) = (&method, options.power) {
+                // Matrix-free: the influence matrix' LU and the stiffness factor, no box
+                // matrix formed (every model's force matrix is `forces_from_aic` of its AIC).
+                let aic = aero_model
+                    .aic(&lattice, &flow)
+                    .map_err(|e| crate::deck::locate(&aero, e))?;
+                timer.lap("influence matrix (AIC)");
+                let free = MatrixFreeSystem::new(structure, &spline.d, &spline.alpha, &lattice, aic)?;
+                timer.lap("influence LU");
+                let (all, stats) = free.roots(krylov)?;
+                timer.lap(&format!("Krylov-Schur ({} products)", stats.products));
+                let roots = root_results(&all.roots, nroot, &speed, |root| {
+                    structural_mode_from_forces(structure, spline, &free.forces(&root.mode))
+                });
+                (all, roots, None, None)
+            } else {
+                let q = match forces.get(&mach.to_bits()) {
+                    Some(q) => q.clone(),
+                    None => {
+                        // Errors about boxes get the panel card, file and line of each box.
+                        let q = aero_model
+                            .force_matrix(&lattice, &flow)
+                            .map_err(|e| crate::deck::locate(&aero, e))?;
+                        forces.insert(mach.to_bits(), q.clone());
+                        q
                     }
-                })
-                .collect();
-            let power = options.power.map(|(n, tol)| system.power_iteration(n, tol));
+                };
+                timer.lap("force matrix");
+                let system = AeroelasticSystem::new(structure, &spline.d, &spline.alpha, q.clone())?;
+                timer.lap("flexibility G C D^T");
+                let all = system.roots_with(&method)?;
+                timer.lap("eigen");
+                let roots = root_results(&all.roots, nroot, &speed, |root| {
+                    structural_mode(structure, spline, &q, &root.mode)
+                });
+                let power = options.power.map(|(n, tol)| system.power_iteration(n, tol));
+                (all, roots, power, Some(system))
+            };
+            timer.lap("modes");
             requests.push(RequestResult {
                 subcase: *sub,
                 diverg: dv.id,

@@ -847,11 +847,80 @@ fn markdown(v: &Value, out: &Path) -> String {
             }
         );
     }
+    md += &deck_e2e_text(&out.join("e2e_deck.json"), e.first().map(|r| num(r, "q_psi")));
     md += "\n";
     md += &convergence_text(&v["convergence"]);
     md += "\n## Comparisons\n\n";
     md += &comparison_text(&v["comparisons"]);
     md += NOTES;
+    md
+}
+
+/// The section on the same case from a deck through `wingdiv divergence`, from the JSON that
+/// `tools/bench/e2e_deck.py --measure` writes (nothing when it is missing).
+fn deck_e2e_text(path: &Path, bench_q_psi: Option<f64>) -> String {
+    let Some(v) = std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+    else {
+        return String::new();
+    };
+    let t = num(&v, "median_s");
+    let runs: Vec<String> = v["runs_s"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_f64).map(|x| format!("{x:.2}")).collect())
+        .unwrap_or_default();
+    let mut md = format!(
+        "\n### End to end from a deck (`wingdiv divergence`)\n\nThe same wing and lattice from an input file: \
+         `{}` writes a SOL 144 deck (r = 40, {} DOFs; one CAERO1 of {} boxes; {} SPLINE1 plate splines on the \
+         spar-cap grids; DIVERG at Mach 0), and `wingdiv divergence DECK --json OUT` (release build, {} cores) \
+         reads it, builds the structure and lattice, splines, and finds q_D and its mode, writing the JSON. \
+         Wall time of the whole process, median of {} runs ({} s): **{:.2} s**, {}. q_D = {:.4} psi, \
+         U_D = {:.1} ft/s{}.\n\n\
+         | stage (`WINGDIV_TIMING=1`, median; `structure total` holds the `structure:` lines) | s |\n| --- | ---: |\n",
+        v["deck"].as_str().unwrap_or("tools/bench/e2e_deck.py"),
+        v["dofs"],
+        v["boxes"],
+        v["splines"],
+        v["threads"],
+        runs.len(),
+        runs.join(", "),
+        t,
+        if t < 10.0 {
+            "target met".to_string()
+        } else {
+            format!("target missed by {:.1}x", t / 10.0)
+        },
+        num(&v, "q_psi"),
+        num(&v, "speed_fts"),
+        match bench_q_psi {
+            Some(q) if q.is_finite() => format!(
+                " ({:+.1} % from the generator case above: plate splines on the spar caps against the \
+                 thesis-indirect spline)",
+                100.0 * (num(&v, "q_psi") / q - 1.0)
+            ),
+            _ => String::new(),
+        },
+    );
+    if let Some(st) = v["stages_median_s"].as_array() {
+        for pair in st {
+            if let (Some(k), Some(x)) = (pair[0].as_str(), pair[1].as_f64()) {
+                md += &if k == "krylov_products" {
+                    format!("| Krylov-Schur products (count) | {x:.0} |\n")
+                } else {
+                    format!("| {k} | {x:.3} |\n")
+                };
+            }
+        }
+    }
+    if let Some(d) = v.get("dense") {
+        md += &format!(
+            "\nForced dense (`WINGDIV_EIGEN=dense`: formed G C D^T, force matrix and dense eigendecomposition), \
+             one run: {:.1} s, q_D relative difference {:.1e}.\n",
+            num(d, "wall_s"),
+            num(d, "q_rel_diff")
+        );
+    }
     md
 }
 

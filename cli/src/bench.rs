@@ -25,7 +25,7 @@ use wingdiv_aero::eigen::KrylovOptions;
 use wingdiv_aero::spline::{SplineSet, ThesisIndirect};
 use wingdiv_aero::study::source::{ThesisParams, refined_lattice};
 use wingdiv_aero::{Flow, Symmetry};
-use wingdiv_core::bulk::{CaseControl, FieldFormat, Requests, write_deck};
+use wingdiv_core::bulk::CaseControl;
 use wingdiv_core::factor::{DEFAULT_MAX_RATIO, Factor};
 use wingdiv_core::generate::bannerman::{BannermanWing, Skin, SkinElement, WingDimensions};
 use wingdiv_core::{SolveOptions, Structure};
@@ -172,24 +172,7 @@ fn export(a: &BenchArgs, path: &Path) -> Result<()> {
         "BANNERMAN WING REFINED {0}X{0}, {1} SPARS, SWEEP {2} DEG",
         a.level, a.n_spars, a.sweep_deg
     ));
-    for (k, n) in d.load_nodes().iter().enumerate() {
-        let id = k as u32 + 1;
-        let r = Requests {
-            load: Some(id),
-            label: Some(format!("UNIT FZ AT GRID {n}")),
-            ..Default::default()
-        };
-        case.subcases.push((id, r));
-    }
-    output::write_atomic_with(path, |w| {
-        Ok(write_deck(
-            &["SOL 101".to_string()],
-            &case,
-            &model,
-            FieldFormat::Small,
-            w,
-        )?)
-    })?;
+    crate::thesis::write_unit_load_deck(path, case, &d.load_nodes(), &model)?;
     eprintln!(
         "wrote {} ({} grids, {} elements)",
         path.display(),
@@ -535,22 +518,34 @@ fn throughput(v: &Value, name: &str) -> Option<(f64, &'static str)> {
 }
 
 fn throughput_table(rows: &[Value], names: &[&str]) -> String {
-    let mut s = String::from("| r | DOFs | boxes |");
+    stage_table(rows, names, |r, n| {
+        throughput(r, n).map_or("-".into(), |(x, u)| format!("{x:.3e} {u}"))
+    })
+}
+
+/// Markdown header of a table with one column per stage in `names` between the `lead` and `tail` cells
+/// (`cols` right-aligned columns in all), ending with the separator line.
+fn stage_header(lead: &str, names: &[&str], tail: &str, cols: usize) -> String {
+    let mut s = String::from(lead);
     for n in names {
         s += &format!(" {n} |");
     }
+    s += tail;
     s += "\n|";
-    for _ in 0..(names.len() + 3) {
+    for _ in 0..cols {
         s += " ---: |";
     }
     s += "\n";
+    s
+}
+
+/// Markdown table of one row per refinement level (r, DOFs, boxes) and one `cell(row, stage)` per stage.
+fn stage_table(rows: &[Value], names: &[&str], cell: impl Fn(&Value, &str) -> String) -> String {
+    let mut s = stage_header("| r | DOFs | boxes |", names, "", names.len() + 3);
     for r in rows {
         s += &format!("| {} | {} | {} |", r["level"], r["dofs"], r["boxes"]);
         for n in names {
-            s += &format!(
-                " {} |",
-                throughput(r, n).map_or("-".into(), |(x, u)| format!("{x:.3e} {u}"))
-            );
+            s += &format!(" {} |", cell(r, n));
         }
         s += "\n";
     }
@@ -721,15 +716,12 @@ fn fmt_t(t: f64) -> String {
 }
 
 fn table(rows: &[Value], names: &[&str]) -> String {
-    let mut s = String::from("| r | DOFs | boxes | factor nnz |");
-    for n in names {
-        s += &format!(" {n} |");
-    }
-    s += " total | peak MiB | q_D (psi) |\n|";
-    for _ in 0..(names.len() + 7) {
-        s += " ---: |";
-    }
-    s += "\n";
+    let mut s = stage_header(
+        "| r | DOFs | boxes | factor nnz |",
+        names,
+        " total | peak MiB | q_D (psi) |",
+        names.len() + 7,
+    );
     for r in rows {
         s += &format!(
             "| {} | {} | {} | {} |",
@@ -749,23 +741,9 @@ fn table(rows: &[Value], names: &[&str]) -> String {
 }
 
 fn memory_table(rows: &[Value], names: &[&str]) -> String {
-    let mut s = String::from("| r | DOFs | boxes |");
-    for n in names {
-        s += &format!(" {n} |");
-    }
-    s += "\n|";
-    for _ in 0..(names.len() + 3) {
-        s += " ---: |";
-    }
-    s += "\n";
-    for r in rows {
-        s += &format!("| {} | {} | {} |", r["level"], r["dofs"], r["boxes"]);
-        for n in names {
-            s += &format!(" {} |", stage(r, n).map_or("-".into(), |(_, m)| format!("{m:.0}")));
-        }
-        s += "\n";
-    }
-    s
+    stage_table(rows, names, |r, n| {
+        stage(r, n).map_or("-".into(), |(_, m)| format!("{m:.0}"))
+    })
 }
 
 fn markdown(v: &Value, out: &Path) -> String {

@@ -13,6 +13,35 @@ use wingdiv_core::{Dof, DofRef, MassKind, NodeId, SolveOptions, Structure};
 /// Aluminum density as a mass density (lbf s^2 / in^4): 0.1 lb/in^3 over g = 386.1 in/s^2.
 const RHO_AL: f64 = 0.1 / 386.1;
 
+/// Write `model` to `path` as a SOL 101 deck (small fields, written atomically) under `case`
+/// with one subcase per node of `load_nodes`: subcase and LOAD id k + 1, labelled
+/// `UNIT FZ AT GRID n`.
+pub(crate) fn write_unit_load_deck(
+    path: &Path,
+    mut case: CaseControl,
+    load_nodes: &[u32],
+    model: &wingdiv_core::Model,
+) -> Result<()> {
+    for (k, n) in load_nodes.iter().enumerate() {
+        let id = k as u32 + 1;
+        let r = Requests {
+            load: Some(id),
+            label: Some(format!("UNIT FZ AT GRID {n}")),
+            ..Default::default()
+        };
+        case.subcases.push((id, r));
+    }
+    output::write_atomic_with(path, |w| {
+        Ok(write_deck(
+            &["SOL 101".to_string()],
+            &case,
+            model,
+            FieldFormat::Small,
+            w,
+        )?)
+    })
+}
+
 /// Build the aluminum thesis wing at `sweep_deg`, print its flexibility and lowest modes.
 pub fn run(sweep_deg: f64, json_path: Option<&Path>, export_bdf: Option<&Path>) -> Result<()> {
     let wing = BannermanWing {
@@ -25,24 +54,7 @@ pub fn run(sweep_deg: f64, json_path: Option<&Path>, export_bdf: Option<&Path>) 
         let mut case = CaseControl::default();
         case.global.spc = Some(1);
         case.global.title = Some(format!("BANNERMAN THESIS WING, ALUMINUM, SWEEP {sweep_deg} DEG"));
-        for (k, n) in upper_load_nodes().iter().enumerate() {
-            let id = k as u32 + 1;
-            let r = Requests {
-                load: Some(id),
-                label: Some(format!("UNIT FZ AT GRID {n}")),
-                ..Default::default()
-            };
-            case.subcases.push((id, r));
-        }
-        output::write_atomic_with(p, |w| {
-            Ok(write_deck(
-                &["SOL 101".to_string()],
-                &case,
-                &model,
-                FieldFormat::Small,
-                w,
-            )?)
-        })?;
+        write_unit_load_deck(p, case, &upper_load_nodes(), &model)?;
         eprintln!("wrote {}", p.display());
     }
     let s = Structure::new(

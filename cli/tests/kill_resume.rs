@@ -67,6 +67,18 @@ fn study(dir: &Path, resume: bool) -> Command {
     c
 }
 
+/// Run `wingdiv study STUDY --out DIR --resume` to completion (default threads, output captured).
+fn resume_study(study: &Path, dir: &Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_wingdiv"))
+        .arg("study")
+        .arg(study)
+        .arg("--out")
+        .arg(dir)
+        .arg("--resume")
+        .output()
+        .expect("run wingdiv")
+}
+
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .map(|rd| {
@@ -263,14 +275,7 @@ fn resume_refuses_a_recording_of_another_study() {
     let other = dir.join("other.toml");
     std::fs::write(&other, text.replace("roots = 4", "roots = 3")).expect("write");
     let before = std::fs::read(dir.join("results.csv")).expect("csv");
-    let out = Command::new(env!("CARGO_BIN_EXE_wingdiv"))
-        .arg("study")
-        .arg(&other)
-        .arg("--out")
-        .arg(&dir)
-        .arg("--resume")
-        .output()
-        .expect("run wingdiv");
+    let out = resume_study(&other, &dir);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(
@@ -285,14 +290,7 @@ fn resume_refuses_a_recording_of_another_study() {
     assert!(!dir.join(".wingdiv.lock").exists());
     // A study without the mcap sink cannot resume.
     std::fs::write(&other, text.replace("\"mcap\", ", "")).expect("write");
-    let out = Command::new(env!("CARGO_BIN_EXE_wingdiv"))
-        .arg("study")
-        .arg(&other)
-        .arg("--out")
-        .arg(&dir)
-        .arg("--resume")
-        .output()
-        .expect("run wingdiv");
+    let out = resume_study(&other, &dir);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("do not include \"mcap\""), "{err}");

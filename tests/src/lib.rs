@@ -95,3 +95,66 @@ pub fn max_relative_difference(
     }
     (if mt > 0.0 { dt / mt } else { dt }, if mr > 0.0 { dr / mr } else { dr })
 }
+
+/// The thesis wing of `shared/BANNERMAN.md` refined to `subdiv` x `subdiv` elements per bay
+/// (aluminum CQUAD4 skins, root clamped) at `sweep_deg`, under a vortex lattice with a box on
+/// every upper node, the thesis indirect spline, no image, Mach 0: the pieces of its
+/// aeroelastic system (panics on a failed set-up: test use only).
+pub struct RefinedWing {
+    /// The clamped structure (SPC set 1).
+    pub structure: Structure,
+    /// The refined lattice (one box per upper node).
+    pub lattice: wingdiv_aero::Lattice,
+    /// The thesis indirect spline rows.
+    pub rows: wingdiv_aero::spline::SplineMatrix,
+    /// The vortex-lattice influence matrix at Mach 0, no image.
+    pub aic: nalgebra::DMatrix<f64>,
+    /// The box forces per unit dynamic pressure and box incidence (from `aic`).
+    pub q_matrix: nalgebra::DMatrix<f64>,
+}
+
+/// Build the [`RefinedWing`] of `subdiv` x `subdiv` elements per bay at `sweep_deg`.
+pub fn refined_wing(subdiv: u32, sweep_deg: f64) -> RefinedWing {
+    use wingdiv_aero::spline::{SplineSet, ThesisIndirect};
+    use wingdiv_aero::study::source::{ThesisParams, refined_lattice};
+    use wingdiv_core::generate::bannerman::{BannermanWing, WingDimensions};
+    let dims = WingDimensions {
+        span_subdiv: subdiv,
+        chord_subdiv: subdiv,
+        ..Default::default()
+    };
+    let params = ThesisParams::from(&dims);
+    let model = BannermanWing {
+        sweep_deg,
+        ..Default::default()
+    }
+    .model_with(&dims)
+    .unwrap_or_else(|e| panic!("{e}"));
+    let structure = Structure::new(
+        &model,
+        &SolveOptions {
+            spc_set: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let lattice = refined_lattice(&params, sweep_deg, 1, 1).unwrap_or_else(|e| panic!("{e}"));
+    let set = SplineSet::single("indirect", Box::new(ThesisIndirect::default()), &lattice);
+    let rows = set.build(&structure, &lattice).unwrap_or_else(|e| panic!("{e}"));
+    let aero =
+        wingdiv_aero::registry::build("vortex-lattice", &serde_json::Value::Null).unwrap_or_else(|e| panic!("{e}"));
+    let flow = wingdiv_aero::Flow {
+        mach: 0.0,
+        symmetry: wingdiv_aero::Symmetry::None,
+        ground_z: None,
+    };
+    let aic = aero.aic(&lattice, &flow).unwrap_or_else(|e| panic!("{e}"));
+    let q_matrix = wingdiv_aero::forces_from_aic(&lattice, &aic).unwrap_or_else(|e| panic!("{e}"));
+    RefinedWing {
+        structure,
+        lattice,
+        rows,
+        aic,
+        q_matrix,
+    }
+}

@@ -26,48 +26,12 @@
 use nalgebra::DVector;
 use wingdiv_aero::divergence::{AeroelasticSystem, EigenMethod, ROOT_RESIDUAL_LIMIT, RootKind, roots_from_pairs};
 use wingdiv_aero::eigen::{Eigenpair, KrylovOptions, LinearOperator, largest_eigenvalues};
-use wingdiv_aero::spline::{SplineSet, ThesisIndirect};
-use wingdiv_aero::study::source::{ThesisParams, refined_lattice};
-use wingdiv_aero::{Flow, Symmetry};
-use wingdiv_core::generate::bannerman::{BannermanWing, WingDimensions};
-use wingdiv_core::{SolveOptions, Structure};
 use wingdiv_elements as _;
 use wingdiv_plugins as _;
 
 fn system() -> AeroelasticSystem {
-    let sweep = 30.0;
-    let dims = WingDimensions {
-        span_subdiv: 4,
-        chord_subdiv: 4,
-        ..Default::default()
-    };
-    let params = ThesisParams::from(&dims);
-    let model = BannermanWing {
-        sweep_deg: sweep,
-        ..Default::default()
-    }
-    .model_with(&dims)
-    .unwrap();
-    let s = Structure::new(
-        &model,
-        &SolveOptions {
-            spc_set: Some(1),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let lattice = refined_lattice(&params, sweep, 1, 1).unwrap();
-    let set = SplineSet::single("indirect", Box::new(ThesisIndirect::default()), &lattice);
-    let rows = set.build(&s, &lattice).unwrap();
-    let aero = wingdiv_aero::registry::build("vortex-lattice", &serde_json::Value::Null).unwrap();
-    let flow = Flow {
-        mach: 0.0,
-        symmetry: Symmetry::None,
-        ground_z: None,
-    };
-    let aic = aero.aic(&lattice, &flow).unwrap();
-    let q_matrix = wingdiv_aero::forces_from_aic(&lattice, &aic).unwrap();
-    AeroelasticSystem::new(&s, &rows.d, &rows.alpha, q_matrix).unwrap()
+    let w = wingdiv_tests::refined_wing(4, 30.0);
+    AeroelasticSystem::new(&w.structure, &w.rows.d, &w.rows.alpha, w.q_matrix).unwrap()
 }
 
 #[test]

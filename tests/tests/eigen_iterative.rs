@@ -21,49 +21,19 @@
 use nalgebra::DVector;
 use wingdiv_aero::divergence::{AeroelasticSystem, DENSE_MAX_BOXES, EigenMethod, MatrixFreeSystem, RootKind};
 use wingdiv_aero::eigen::KrylovOptions;
-use wingdiv_aero::spline::{SplineSet, ThesisIndirect};
-use wingdiv_aero::study::source::{ThesisParams, refined_lattice};
-use wingdiv_aero::{Flow, Symmetry};
-use wingdiv_core::generate::bannerman::{BannermanWing, WingDimensions};
-use wingdiv_core::{SolveOptions, Structure};
 use wingdiv_elements as _;
 use wingdiv_plugins as _;
 
 #[test]
 fn krylov_matches_dense_on_a_refined_wing() {
-    let sweep = 30.0;
-    let dims = WingDimensions {
-        span_subdiv: 8,
-        chord_subdiv: 8,
-        ..Default::default()
-    };
-    let params = ThesisParams::from(&dims);
-    let model = BannermanWing {
-        sweep_deg: sweep,
-        ..Default::default()
-    }
-    .model_with(&dims)
-    .unwrap();
-    let s = Structure::new(
-        &model,
-        &SolveOptions {
-            spc_set: Some(1),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let lattice = refined_lattice(&params, sweep, 1, 1).unwrap();
+    let wingdiv_tests::RefinedWing {
+        structure: s,
+        lattice,
+        rows,
+        aic,
+        q_matrix,
+    } = wingdiv_tests::refined_wing(8, 30.0);
     assert_eq!(lattice.len(), 432);
-    let set = SplineSet::single("indirect", Box::new(ThesisIndirect::default()), &lattice);
-    let rows = set.build(&s, &lattice).unwrap();
-    let aero = wingdiv_aero::registry::build("vortex-lattice", &serde_json::Value::Null).unwrap();
-    let flow = Flow {
-        mach: 0.0,
-        symmetry: Symmetry::None,
-        ground_z: None,
-    };
-    let aic = aero.aic(&lattice, &flow).unwrap();
-    let q_matrix = wingdiv_aero::forces_from_aic(&lattice, &aic).unwrap();
     let sys = AeroelasticSystem::new(&s, &rows.d, &rows.alpha, q_matrix).unwrap();
 
     let dense = sys.roots_with(&EigenMethod::Dense).unwrap();

@@ -309,6 +309,36 @@ impl BannermanWing {
         self.cards_with(&WingDimensions::default())
     }
 
+    /// The GRID cards of `nodes` then the aluminum MAT1 (id 1), with the density field (blank
+    /// when `rho` is 0) for the ply MAT2.
+    fn grid_and_mat1_cards(&self, nodes: &[(u32, [f64; 3])], dims: &WingDimensions) -> (Vec<Card>, Field) {
+        let mut v = Vec::new();
+        for (id, x) in nodes {
+            v.push(c("GRID", vec![i(*id), Field::Blank, r(x[0]), r(x[1]), r(x[2])]));
+        }
+        let rho = if self.rho > 0.0 { r(self.rho) } else { Field::Blank };
+        v.push(c(
+            "MAT1",
+            vec![i(1), r(dims.e_al_psi), Field::Blank, r(dims.nu_al), rho.clone()],
+        ));
+        (v, rho)
+    }
+
+    /// The ply property (PQUAD2 or PSHELL, id 1, one ply thick) and its MAT2 (id 2, density `rho`).
+    fn ply_property_cards(&self, dims: &WingDimensions, rho: Field) -> [Card; 2] {
+        let q = dims.q_ply_psi;
+        [
+            match self.skin_element {
+                SkinElement::Cquad2 => c("PQUAD2", vec![i(1), i(2), r(dims.t_ply_in)]),
+                SkinElement::Cquad4 => c("PSHELL", vec![i(1), i(2), r(dims.t_ply_in), i(2), r(1.0)]),
+            },
+            c(
+                "MAT2",
+                vec![i(2), r(q[0]), r(q[1]), r(0.0), r(q[2]), r(0.0), r(q[3]), rho],
+            ),
+        ]
+    }
+
     /// The cards of the wing with the given dimensions and materials: the thesis numbering
     /// where [`WingDimensions::is_thesis_layout`], else the refined one (see the module
     /// documentation). Check [`WingDimensions::problems`] first ([`BannermanWing::model_with`]
@@ -318,16 +348,8 @@ impl BannermanWing {
             return self.refined_cards(dims);
         }
         let nb = dims.n_bays;
-        let mut v = Vec::new();
         let nodes = self.nodes_with(dims);
-        for (id, x) in &nodes {
-            v.push(c("GRID", vec![i(*id), Field::Blank, r(x[0]), r(x[1]), r(x[2])]));
-        }
-        let rho = if self.rho > 0.0 { r(self.rho) } else { Field::Blank };
-        v.push(c(
-            "MAT1",
-            vec![i(1), r(dims.e_al_psi), Field::Blank, r(dims.nu_al), rho.clone()],
-        ));
+        let (mut v, rho) = self.grid_and_mat1_cards(&nodes, dims);
         let skins: Vec<(u32, [u32; 4])> = (0..nb)
             .map(|k| {
                 (
@@ -368,15 +390,7 @@ impl BannermanWing {
                         ));
                     }
                 }
-                v.push(match self.skin_element {
-                    SkinElement::Cquad2 => c("PQUAD2", vec![i(1), i(2), r(dims.t_ply_in)]),
-                    SkinElement::Cquad4 => c("PSHELL", vec![i(1), i(2), r(dims.t_ply_in), i(2), r(1.0)]),
-                });
-                let q = dims.q_ply_psi;
-                v.push(c(
-                    "MAT2",
-                    vec![i(2), r(q[0]), r(q[1]), r(0.0), r(q[2]), r(0.0), r(q[3]), rho],
-                ));
+                v.extend(self.ply_property_cards(dims, rho));
             }
         }
         for k in 0..nb {
@@ -475,16 +489,8 @@ impl BannermanWing {
         let (nr, nc) = (dims.n_rows(), dims.n_columns());
         let (ss, cs) = (dims.span_subdiv.max(1), dims.chord_subdiv.max(1));
         let g = |i: u32, j: u32, up: bool| refined_grid_id(nc, i, j, up);
-        let mut v = Vec::new();
         let nodes = self.refined_nodes(dims);
-        for (id, x) in &nodes {
-            v.push(c("GRID", vec![i(*id), Field::Blank, r(x[0]), r(x[1]), r(x[2])]));
-        }
-        let rho = if self.rho > 0.0 { r(self.rho) } else { Field::Blank };
-        v.push(c(
-            "MAT1",
-            vec![i(1), r(dims.e_al_psi), Field::Blank, r(dims.nu_al), rho.clone()],
-        ));
+        let (mut v, rho) = self.grid_and_mat1_cards(&nodes, dims);
         let mut eid = 0u32;
         let mut next = || {
             eid += 1;
@@ -526,15 +532,7 @@ impl BannermanWing {
                         ));
                     }
                 }
-                v.push(match self.skin_element {
-                    SkinElement::Cquad2 => c("PQUAD2", vec![i(1), i(2), r(dims.t_ply_in)]),
-                    SkinElement::Cquad4 => c("PSHELL", vec![i(1), i(2), r(dims.t_ply_in), i(2), r(1.0)]),
-                });
-                let q = dims.q_ply_psi;
-                v.push(c(
-                    "MAT2",
-                    vec![i(2), r(q[0]), r(q[1]), r(0.0), r(q[2]), r(0.0), r(q[3]), rho],
-                ));
+                v.extend(self.ply_property_cards(dims, rho));
             }
         }
         let spars: Vec<u32> = (0..dims.n_spars).map(|m| m * cs).collect();

@@ -552,18 +552,21 @@ fn stage_table(rows: &[Value], names: &[&str], cell: impl Fn(&Value, &str) -> St
     s
 }
 
+/// The stages every bench run times, in report order.
+const STAGES: [&str; 9] = [
+    "generation",
+    "assembly",
+    "structure",
+    "factorisation",
+    "spline",
+    "flexibility",
+    "influence",
+    "eigen",
+    "eigen_dense",
+];
+
 fn print_row(what: &str, v: &Value) {
-    let names = [
-        "generation",
-        "assembly",
-        "structure",
-        "factorisation",
-        "spline",
-        "flexibility",
-        "influence",
-        "eigen",
-        "eigen_dense",
-    ];
+    let names = STAGES;
     let cells: Vec<String> = names
         .iter()
         .filter_map(|n| {
@@ -775,17 +778,7 @@ fn markdown(v: &Value, out: &Path) -> String {
            indirect), flexibility (`G C D^T`, 120 right-hand sides in blocks of 64 on one factor), \
            influence (AIC and force matrix), eigen (Krylov-Schur on the formed product), and the \
            dense eigendecomposition for comparison.\n\n";
-    let names = [
-        "generation",
-        "assembly",
-        "structure",
-        "factorisation",
-        "spline",
-        "flexibility",
-        "influence",
-        "eigen",
-        "eigen_dense",
-    ];
+    let names = STAGES;
     md += &table(&s, &names);
     md += "\nPeak memory (MiB) by stage:\n\n";
     md += &memory_table(&s, &names);

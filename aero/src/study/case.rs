@@ -119,18 +119,7 @@ pub fn case_system(study: &Study, c: &CaseSpec) -> Result<CaseSystem, String> {
     )
     .map_err(|e| e.to_string())?;
     let (spline, angles_per_force) = spline_rows(&structure, &lattice, &c.spline, node_tolerance(study))?;
-    let settings = study
-        .aero_settings
-        .get(&c.aero)
-        .cloned()
-        .unwrap_or(serde_json::Value::Null);
-    let aero = crate::registry::build(&c.aero, &settings).map_err(|e| e.to_string())?;
-    let flow = Flow {
-        mach: c.mach,
-        symmetry: Symmetry::parse(&c.symmetry).map_err(|e| e.to_string())?,
-        ground_z: None,
-    };
-    let q_matrix = aero.force_matrix(&lattice, &flow).map_err(|e| e.to_string())?;
+    let q_matrix = case_force_matrix(study, c, &lattice)?;
     Ok(CaseSystem {
         structure,
         lattice,
@@ -298,16 +287,9 @@ fn spline_rows(
     Ok((rows, sys.angles_per_force))
 }
 
-fn solve_case(
-    study: &Study,
-    c: &CaseSpec,
-    structure: &Structure,
-    lattice: &Lattice,
-    rows: &SplineMatrix,
-    angles_per_force: &nalgebra::DMatrix<f64>,
-    natural: &[StructureMode],
-    r: &mut CaseResult,
-) -> Result<(), String> {
+/// The case's aero force matrix (per q per rad) on `lattice`: its model with the study's
+/// settings for that model, at the case's Mach number and symmetry.
+fn case_force_matrix(study: &Study, c: &CaseSpec, lattice: &Lattice) -> Result<nalgebra::DMatrix<f64>, String> {
     let settings = study
         .aero_settings
         .get(&c.aero)
@@ -319,7 +301,20 @@ fn solve_case(
         symmetry: Symmetry::parse(&c.symmetry).map_err(|e| e.to_string())?,
         ground_z: None,
     };
-    let q_matrix = aero.force_matrix(lattice, &flow).map_err(|e| e.to_string())?;
+    aero.force_matrix(lattice, &flow).map_err(|e| e.to_string())
+}
+
+fn solve_case(
+    study: &Study,
+    c: &CaseSpec,
+    structure: &Structure,
+    lattice: &Lattice,
+    rows: &SplineMatrix,
+    angles_per_force: &nalgebra::DMatrix<f64>,
+    natural: &[StructureMode],
+    r: &mut CaseResult,
+) -> Result<(), String> {
+    let q_matrix = case_force_matrix(study, c, lattice)?;
     let system = AeroelasticSystem {
         angles_per_force: angles_per_force.clone(),
         q_matrix,

@@ -288,7 +288,8 @@ pub struct ElementShape {
 }
 
 /// The result of one case of a study: every parameter, the divergence answer, and the error
-/// text if the case failed (then `diverges` is false and every number is `None`).
+/// text if the case failed (then `diverges` is false and every number is `None`; where only
+/// the flutter analysis failed, the divergence numbers stand and the flutter ones are `None`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CaseResult {
     /// Position of the case in the study (0-based); outputs are sorted by it.
@@ -338,8 +339,138 @@ pub struct CaseResult {
     /// the study (`mcap`, `rerun` sinks); serialised only where [`DivergenceMode::stored`].
     #[serde(serialize_with = "serialize_stored_mode")]
     pub mode: Option<DivergenceMode>,
+    /// Flutter speed U_F in the study's speed unit: the lowest-velocity flutter crossing of
+    /// the case's flutter analysis (`[output] flutter = true`); `None` when none lies in the
+    /// velocity range or flutter was not asked for.
+    pub flutter_speed: Option<f64>,
+    /// U_F in ft/s.
+    pub flutter_speed_fts: Option<f64>,
+    /// Flutter frequency (Hz).
+    pub flutter_hz: Option<f64>,
+    /// The case's flutter analysis, when the study asks for flutter.
+    pub flutter: Option<CaseFlutter>,
     /// Why the case failed, if it did.
     pub error: Option<String>,
+}
+
+/// A crossing of a flutter branch (`g` from negative to positive).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct FlutterCrossing {
+    /// `flutter` (an oscillatory root) or `divergence` (a real root).
+    pub kind: String,
+    /// The branch: 1-based natural mode it starts from.
+    pub mode: usize,
+    /// Velocity in the study's speed unit.
+    pub speed: f64,
+    /// Velocity in ft/s.
+    pub speed_fts: f64,
+    /// Frequency (Hz; 0 for divergence).
+    pub frequency_hz: f64,
+    /// Reduced frequency `omega c_ref / (2 V)`.
+    pub k: f64,
+    /// Dynamic pressure (model pressure unit).
+    pub dynamic_pressure: f64,
+}
+
+/// One branch of the V-g-f diagram.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct FlutterBranch {
+    /// 1-based natural mode it starts from.
+    pub mode: usize,
+    /// Velocity of each row (study speed unit).
+    pub speed: Vec<f64>,
+    /// Damping `g` of each row.
+    pub damping: Vec<f64>,
+    /// Frequency of each row (Hz).
+    pub frequency_hz: Vec<f64>,
+}
+
+/// The flutter mode at the crossing on the structure's grids: the complex translation
+/// `u = re + i im` (largest |u| = 1), drawn at phase `phi` as `re cos phi - im sin phi`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FlutterShape {
+    /// Grids: id, undeformed position, `t` = the real part of the translation.
+    pub grids: Vec<GridShape>,
+    /// Imaginary part of each grid's translation, grid order.
+    pub imag: Vec<[f64; 3]>,
+    /// The structure's elements, for drawing.
+    pub elements: Vec<ElementShape>,
+    /// Box force points (basic), box order.
+    pub box_points: Vec<[f64; 3]>,
+    /// Box corners (basic), box order.
+    pub box_corners: Vec<[[f64; 3]; 4]>,
+}
+
+/// The flutter analysis of one case (`[output] flutter = true`, the study's `[flutter]`).
+/// Serialises (results.json) every field but [`Self::shape`] and [`Self::stored`], and the
+/// branches only where stored.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CaseFlutter {
+    /// `PK`, `PKNL`, `K` or `KE`.
+    pub method: String,
+    /// The unsteady aero model.
+    pub aero: String,
+    /// Mach number.
+    pub mach: f64,
+    /// Density (model mass / length³).
+    pub density: f64,
+    /// Reference chord of `k` (model length).
+    pub ref_chord: f64,
+    /// Natural frequencies of the modal basis (Hz).
+    pub natural_hz: Vec<f64>,
+    /// The lowest flutter crossing, if any.
+    pub flutter: Option<FlutterCrossing>,
+    /// The lowest divergence crossing of the modal basis (the unsteady model at k = 0), if
+    /// any: compare with the case's own divergence root (`q`), which uses the case's steady
+    /// model on the whole structure.
+    pub divergence: Option<FlutterCrossing>,
+    /// Every crossing, lowest velocity first.
+    pub crossings: Vec<FlutterCrossing>,
+    /// The V-g-f branches; serialised into results.json only with `[output] modes = true`
+    /// (the recordings always carry them).
+    pub branches: Vec<FlutterBranch>,
+    /// What the analysis noticed (extrapolation in k, unconverged roots).
+    pub notes: Vec<String>,
+    /// The flutter mode at the lowest flutter crossing (recordings only; not serialised).
+    pub shape: Option<FlutterShape>,
+    /// Whether results.json stores the branches (`[output] modes = true`).
+    pub stored: bool,
+}
+
+impl Serialize for CaseFlutter {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct View<'a> {
+            method: &'a str,
+            aero: &'a str,
+            mach: f64,
+            density: f64,
+            ref_chord: f64,
+            natural_hz: &'a [f64],
+            flutter: &'a Option<FlutterCrossing>,
+            divergence: &'a Option<FlutterCrossing>,
+            crossings: &'a [FlutterCrossing],
+            #[serde(skip_serializing_if = "Option::is_none")]
+            branches: Option<&'a [FlutterBranch]>,
+            notes: &'a [String],
+        }
+        View {
+            method: &self.method,
+            aero: &self.aero,
+            mach: self.mach,
+            density: self.density,
+            ref_chord: self.ref_chord,
+            natural_hz: &self.natural_hz,
+            flutter: &self.flutter,
+            divergence: &self.divergence,
+            crossings: &self.crossings,
+            branches: self.stored.then_some(&self.branches[..]),
+            notes: &self.notes,
+        }
+        .serialize(s)
+    }
 }
 
 /// Whether a claim of the thesis holds in this run.

@@ -16,13 +16,10 @@ use wingdiv_core::results::{CaseResult, DivergenceMode, ElementShape, GridShape,
 use wingdiv_core::results::{SkinKind, SplineKind, dash};
 use wingdiv_core::{BuiltModel, MassKind, NodeId, SolveOptions, Structure};
 
-/// Mass density given to every material of the generated thesis wing when the study asks for
-/// natural modes (lbf·s²/in⁴): aluminum's 0.1 lb/in³ divided by g = 386.09 in/s². The thesis
-/// gives no mass and the generator has one density for all its materials, so the composite
-/// plies (graphite-epoxy, about 0.057 lb/in³) carry aluminum's density too; natural
-/// frequencies scale as 1/√ρ, the shapes are those of a uniform-density box. Stiffness, and so
-/// every divergence number, does not depend on it.
-pub const THESIS_RHO_LBFS2_IN4: f64 = 0.1 / 386.088_582_677_165_4;
+/// Whether the generated structures need mass: natural modes for the recordings, or flutter.
+pub fn needs_mass(study: &Study) -> bool {
+    study.natural_modes > 0 || study.flutter.is_some()
+}
 
 /// Whether the cases compute their divergence modes: the study stores them
 /// (`[output] modes = true`), or records the study (`mcap` or `rerun` sinks), whose
@@ -35,6 +32,13 @@ pub fn computes_modes(study: &Study) -> bool {
 /// bay centred on each rib station, two boxes whose quarter chords lie on the spar lines
 /// (`Planform::bannerman` for the thesis dimensions).
 pub fn thesis_lattice(p: &ThesisParams, sweep_deg: f64) -> Result<Lattice, AeroError> {
+    thesis_lattice_with(p, sweep_deg, 1, 2)
+}
+
+/// The thesis lattice's outline divided into `per_bay` strips per bay and `chord` boxes
+/// across the chord (the thesis': 1 and 2), e.g. for the doublet lattice of flutter, whose
+/// boxes must be short against the wavelength of the motion.
+pub fn thesis_lattice_with(p: &ThesisParams, sweep_deg: f64, per_bay: u32, chord: u32) -> Result<Lattice, AeroError> {
     let l = sweep_deg.to_radians();
     let bay = p.span_in / p.n_bays as f64;
     let c = p.box_width_in / l.cos();
@@ -45,8 +49,8 @@ pub fn thesis_lattice(p: &ThesisParams, sweep_deg: f64) -> Result<Lattice, AeroE
         root_chord: 2.0 * c,
         tip_le: at(p.span_in + 0.5 * bay),
         tip_chord: 2.0 * c,
-        span_edges: Spacing::Uniform.fractions(p.n_bays as usize),
-        chord_edges: Spacing::Uniform.fractions(2),
+        span_edges: Spacing::Uniform.fractions((p.n_bays * per_bay.max(1)) as usize),
+        chord_edges: Spacing::Uniform.fractions(chord.max(1) as usize),
         first_id: 1,
     };
     Ok(Lattice::new(vec![pf.surface()?]))
@@ -66,11 +70,10 @@ pub fn case_model(study: &Study, c: &CaseSpec) -> Result<(BuiltModel, Option<u32
                 sweep_deg: c.sweep_deg,
                 skin,
                 skin_element: c.skin_element.unwrap_or(SkinElement::Cquad2),
-                rho: if study.natural_modes > 0 {
-                    THESIS_RHO_LBFS2_IN4
-                } else {
-                    0.0
-                },
+                // The mass model of `[model.thesis]` (aluminum 0.1 lb/in³, graphite/epoxy plies
+                // 0.057 lb/in³, optional skin NSM): the thesis gives no mass; stiffness, and so
+                // every divergence number, does not depend on it.
+                mass: needs_mass(study),
             };
             let model = wing.model_with(p).map_err(|e| e.to_string())?;
             Ok((
@@ -164,6 +167,10 @@ fn blank_result(study: &Study, c: &CaseSpec) -> CaseResult {
         ratio: None,
         roots: Vec::new(),
         mode: None,
+        flutter_speed: None,
+        flutter_speed_fts: None,
+        flutter_hz: None,
+        flutter: None,
         error: None,
     }
 }
@@ -238,6 +245,11 @@ pub(crate) fn run_group(
     } else {
         Vec::new()
     };
+    // The flutter basis, once for the group.
+    let flutter_basis = study
+        .flutter
+        .as_ref()
+        .map(|f| crate::case_flutter::basis(&structure, f.modes));
     for c in cases {
         if stop() {
             return;
@@ -251,6 +263,19 @@ pub(crate) fn run_group(
             Ok((rows, apf)) => {
                 if let Err(e) = solve_case(study, c, eigen, &structure, &lattice, rows, apf, &natural, &mut r) {
                     r.error = Some(e);
+                } else if let (Some(f), Some(basis)) = (&study.flutter, &flutter_basis) {
+                    let solved = basis.as_ref().map_err(Clone::clone).and_then(|b| {
+                        crate::case_flutter::solve(study, c, f, &structure, &lattice, rows, b, computes_modes(study))
+                    });
+                    match solved {
+                        Ok(fl) => {
+                            r.flutter_speed = fl.flutter.as_ref().map(|x| x.speed);
+                            r.flutter_speed_fts = fl.flutter.as_ref().map(|x| x.speed_fts);
+                            r.flutter_hz = fl.flutter.as_ref().map(|x| x.frequency_hz);
+                            r.flutter = Some(fl);
+                        }
+                        Err(e) => r.error = Some(e),
+                    }
                 }
             }
         }

@@ -29,6 +29,9 @@
 //! natural_modes = 0                     # lowest natural modes per structure, for recordings
 //! roots = 6                             # lowest roots kept per case
 //! export_bdf = false                    # write every case as a deck into dir/bdf
+//! flutter = false                       # flutter of every case: see the [flutter] table
+//!                                       # (crate::flutter_file) and results.csv's
+//!                                       # flutter_speed, flutter_speed_fts, flutter_hz
 //!
 //! [aero_settings]                       # settings per aero model (see `wingdiv plugins`)
 //! thesis-lattice = { aligned_limit = true }
@@ -72,6 +75,8 @@ pub struct StudyFile {
     /// Settings per aero model name.
     #[serde(default)]
     pub aero_settings: BTreeMap<String, Spanned<Value>>,
+    /// Flutter of every case (with `[output] flutter = true`; see [`crate::flutter_file`]).
+    pub flutter: Option<Spanned<crate::flutter_file::FlutterTable>>,
     /// Case groups.
     pub cases: Vec<Spanned<CaseGroup>>,
 }
@@ -141,6 +146,8 @@ pub struct OutputTable {
     pub roots: Spanned<i64>,
     /// Write every case as a deck.
     pub export_bdf: bool,
+    /// Solve the flutter of every case (the `[flutter]` table).
+    pub flutter: Spanned<bool>,
 }
 
 impl Default for OutputTable {
@@ -152,6 +159,7 @@ impl Default for OutputTable {
             natural_modes: Spanned::new(0..0, 0),
             roots: Spanned::new(0..0, 6),
             export_bdf: false,
+            flutter: Spanned::new(0..0, false),
         }
     }
 }

@@ -127,10 +127,10 @@ pub struct DeckFlutter {
 }
 
 /// `Q_hh(k)` of the doublet lattice at one Mach number, evaluated at any `k` (cached).
-struct ExactGaf<'a> {
-    builder: &'a GafBuilder<'a>,
-    mach: f64,
-    cache: Mutex<BTreeMap<u64, DMatrix<C64>>>,
+pub(crate) struct ExactGaf<'a> {
+    pub(crate) builder: &'a GafBuilder<'a>,
+    pub(crate) mach: f64,
+    pub(crate) cache: Mutex<BTreeMap<u64, DMatrix<C64>>>,
 }
 
 impl Aerodynamics for ExactGaf<'_> {
@@ -154,7 +154,7 @@ impl Aerodynamics for ExactGaf<'_> {
 }
 
 /// The aerodynamic theory of the generalized forces.
-enum Theory<'a> {
+pub(crate) enum Theory<'a> {
     /// The doublet lattice of CAERO1 panels (through the `AeroModel` trait).
     Lattice(&'a dyn AeroModel),
     /// Theodorsen strips of CAERO4 panels.
@@ -162,21 +162,39 @@ enum Theory<'a> {
 }
 
 /// What the generalized forces need: the lattice, the theory, the modal plunge and pitch.
-struct GafBuilder<'a> {
-    lattice: &'a Lattice,
-    theory: Theory<'a>,
-    flow: Flow,
-    c_ref: f64,
+pub(crate) struct GafBuilder<'a> {
+    pub(crate) lattice: &'a Lattice,
+    pub(crate) theory: Theory<'a>,
+    pub(crate) flow: Flow,
+    pub(crate) c_ref: f64,
     /// Per box and mode: plunge at the force point.
-    h_fp: DMatrix<f64>,
+    pub(crate) h_fp: DMatrix<f64>,
     /// Per box and mode: plunge at the control point.
-    h_cp: DMatrix<f64>,
+    pub(crate) h_cp: DMatrix<f64>,
     /// Per box and mode: nose-up angle.
-    alpha: DMatrix<f64>,
+    pub(crate) alpha: DMatrix<f64>,
 }
 
 impl GafBuilder<'_> {
-    fn q(&self, mach: f64, k: f64) -> Result<DMatrix<C64>, wingdiv_aero::AeroError> {
+    /// The plunge and pitch of every box in every mode `phi` through the spline rows: at
+    /// the force point, at the control point (`h_fp - alpha (x_cp - x_fp)` along the flow),
+    /// and the nose-up angle.
+    pub(crate) fn modal_motion(
+        spline: &SplineMatrix,
+        basic: &Lattice,
+        phi: &[DVector<f64>],
+    ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let h_fp = rows_times(&spline.d, phi);
+        let alpha = rows_times(&spline.alpha, phi);
+        let h_cp = DMatrix::from_fn(h_fp.nrows(), h_fp.ncols(), |j, m| {
+            let bx = &basic.boxes[j];
+            h_fp[(j, m)] - alpha[(j, m)] * (bx.control - bx.force_point()).dot(&bx.flow_dir())
+        });
+        (h_fp, h_cp, alpha)
+    }
+
+    /// `Q_hh(M, k)`: generalized forces per dynamic pressure of every mode's motion.
+    pub(crate) fn q(&self, mach: f64, k: f64) -> Result<DMatrix<C64>, wingdiv_aero::AeroError> {
         let model = match &self.theory {
             Theory::Lattice(m) => *m,
             Theory::Strips(strips) => {
@@ -241,7 +259,11 @@ fn check_strip_properties(aero: &AeroData) -> Result<(), NastranError> {
 
 /// The strips of a CAERO4 lattice (one box per strip) with each mode's plunge at the quarter
 /// chord and pitch; a swept strip is refused (the strips are unswept 2-D sections).
-fn strip_sections(basic: &Lattice, h_fp: &DMatrix<f64>, alpha: &DMatrix<f64>) -> Result<Vec<Strip>, NastranError> {
+pub(crate) fn strip_sections(
+    basic: &Lattice,
+    h_fp: &DMatrix<f64>,
+    alpha: &DMatrix<f64>,
+) -> Result<Vec<Strip>, NastranError> {
     basic
         .boxes
         .iter()
@@ -471,12 +493,7 @@ pub fn run_deck(deck: &LoadedDeck, o: &FlutterOptions) -> Result<DeckFlutter, Na
             .iter()
             .map(|u| DVector::from_column_slice(&u.values))
             .collect();
-        let h_fp = rows_times(&spline.d, &phi);
-        let alpha = rows_times(&spline.alpha, &phi);
-        let h_cp = DMatrix::from_fn(h_fp.nrows(), h_fp.ncols(), |j, m| {
-            let bx = &basic.boxes[j];
-            h_fp[(j, m)] - alpha[(j, m)] * (bx.control - bx.force_point()).dot(&bx.flow_dir())
-        });
+        let (h_fp, h_cp, alpha) = GafBuilder::modal_motion(&spline, &basic, &phi);
         let theory = if strips {
             Theory::Strips(strip_sections(&basic, &h_fp, &alpha)?)
         } else {

@@ -14,11 +14,13 @@
 
 pub mod bench;
 mod case;
+mod case_flutter;
 pub mod claims;
 pub mod expand;
 pub mod export;
 pub mod file;
 pub mod flutter;
+pub mod flutter_file;
 pub mod jobs;
 pub mod resume;
 mod runner;
@@ -29,7 +31,7 @@ pub mod stick;
 pub mod surface;
 pub mod values;
 
-pub use case::{case_model, case_system, computes_modes, run_case};
+pub use case::{case_model, case_system, computes_modes, needs_mass, run_case, thesis_lattice_with};
 pub use expand::{CaseSpec, Layup};
 pub use runner::{RunOptions, fill_ratios, resume, run};
 pub use source::{ModelSource, ThesisParams};
@@ -109,6 +111,8 @@ pub struct Study {
     pub natural_modes: usize,
     /// Write every case as a deck into `<dir>/bdf`.
     pub export_bdf: bool,
+    /// Flutter of every case (`[output] flutter = true` and `[flutter]`).
+    pub flutter: Option<flutter_file::StudyFlutter>,
     /// Pascals per model pressure unit.
     pub pa_per_pressure: f64,
     /// Density in slug/ft³.
@@ -211,6 +215,24 @@ impl Study {
         let mut problems: Vec<Located> = Vec::new();
         problems.extend(f.flight.problems());
         problems.extend(f.output.problems());
+        let flutter = if *f.output.flutter.get_ref() {
+            flutter_file::StudyFlutter::parse(
+                f.flutter.as_ref().map(|t| t.get_ref()),
+                &f.flight,
+                f.output.flutter.span().start,
+                &mut problems,
+            )
+        } else {
+            if let Some(t) = &f.flutter {
+                problems.push(values::located(
+                    t.span().start,
+                    ErrorClass::Missing,
+                    "a [flutter] table without [output] flutter = true: add flutter = true to [output] (or remove the \
+                     table)",
+                ));
+            }
+            None
+        };
         let src_at = f.model.source.span().start;
         let source = match f.model.source.get_ref().as_str() {
             "thesis" => parse_table(&f.model.thesis, "thesis", src_at, &mut problems)
@@ -369,6 +391,7 @@ impl Study {
             modes: f.output.modes,
             natural_modes: (*f.output.natural_modes.get_ref()).max(0) as usize,
             export_bdf: f.output.export_bdf,
+            flutter,
             pa_per_pressure: pa,
             density_slug_ft3: f.flight.density.get_ref()
                 * file::density_unit_slugft3(f.flight.density_unit.get_ref()).unwrap_or(1.0),
@@ -410,6 +433,9 @@ impl Study {
         h.write(source.as_bytes());
         for c in &self.cases {
             h.write(format!("\n{}", c.fingerprint_text()).as_bytes());
+        }
+        if let Some(f) = &self.flutter {
+            h.write(format!("\nflutter {}", f.fingerprint_text()).as_bytes());
         }
         h.write(
             format!(

@@ -8,6 +8,7 @@
 //! | `ratio_<layup>` | the same for other layups (explicit ply lists) |
 //! | `fig13_speed_vs_sweep` | thesis Fig 13: U_D against Λ at θ = 0, one curve per skin and layup |
 //! | `aero_theories` | two panels: U_D against Λ per aero theory, and each theory over the reference one |
+//! | `flutter_<layup>_L<Λ>` | with flutter: U_D and U_F against θ at one sweep (cases 1, 2 and ply lists) |
 //!
 //! Figures show the study's baseline configuration (the thesis' settings where the study has
 //! them: CQUAD2 skins, no image, indirect spline; see `select`), and name it in the subtitle.
@@ -93,7 +94,81 @@ fn charts(results: &[&CaseResult]) -> Vec<Chart> {
     out.extend(ratio_figures(&ok));
     out.extend(fig13(&ok));
     out.extend(aero_theories(&ok));
+    out.extend(flutter_figures(&ok));
     out
+}
+
+/// The baseline composite cases with a flutter analysis, by layup and sweep: `(layup slug,
+/// layup text, sweep, cases in θ order)`. Shared with the report's best-angle table.
+pub(crate) fn flutter_groups<'a>(ok: &[&'a CaseResult]) -> Vec<(String, String, f64, Vec<&'a CaseResult>)> {
+    let comp: Vec<&CaseResult> = ok
+        .iter()
+        .copied()
+        .filter(|r| r.skin == SkinKind::Composite && r.fiber_deg.is_some() && r.flutter.is_some())
+        .collect();
+    let mut out = Vec::new();
+    for (_, layup_cases) in select::groups(&comp, &[Field::Layup]) {
+        let base = select::baseline(&layup_cases, &[]);
+        let Some(first) = base.first() else {
+            continue;
+        };
+        let (slug, text) = match first.layup {
+            Some(LayupKind::Case1) => ("case1".to_string(), "case 1".to_string()),
+            Some(LayupKind::Case2) => ("case2".to_string(), "case 2".to_string()),
+            _ => (
+                select::slug(first, &[Field::Layup, Field::Params]),
+                format!("layup {}", select::label(first, &[Field::Layup, Field::Params])),
+            ),
+        };
+        for (sweep, mut at) in sweep_groups(&base) {
+            at.sort_by(|a, b| a.fiber_deg.unwrap_or(0.0).total_cmp(&b.fiber_deg.unwrap_or(0.0)));
+            out.push((slug.clone(), text.clone(), sweep, at));
+        }
+    }
+    out
+}
+
+/// Divergence and flutter against fiber angle, one figure per layup and sweep.
+fn flutter_figures(ok: &[&CaseResult]) -> Vec<Chart> {
+    flutter_groups(ok)
+        .into_iter()
+        .map(|(slug, text, sweep, at)| {
+            let divergence = Series {
+                label: "divergence U_D".into(),
+                points: at.iter().filter_map(|r| speed_point(r.fiber_deg?, r)).collect(),
+            };
+            let flutter = Series {
+                label: "flutter U_F".into(),
+                points: at
+                    .iter()
+                    .filter_map(|r| Some(Pt::Value(r.fiber_deg?, r.flutter_speed_fts?)))
+                    .collect(),
+            };
+            let f = at[0].flutter.as_ref();
+            let method = f.map_or(String::new(), |f| {
+                format!(
+                    "{} {} at M {}, {} modes; no flutter point: no crossing in the velocity range",
+                    f.method,
+                    f.aero,
+                    f.mach,
+                    f.natural_hz.len()
+                )
+            });
+            Chart {
+                name: format!("flutter_{slug}_L{}", sweep),
+                title: format!("divergence and flutter against fiber angle, {text}, Λ = {sweep}°"),
+                subtitle: format!("{}; flutter: {method}", subtitle(at[0], &SETTING)),
+                panels: vec![Panel {
+                    title: String::new(),
+                    x_label: FIBER_LABEL.into(),
+                    y_label: "speed (ft/s)".into(),
+                    series: vec![divergence, flutter],
+                    y_from_zero: true,
+                    reference: None,
+                }],
+            }
+        })
+        .collect()
 }
 
 /// A speed point (sweep on x), or a no-divergence marker.

@@ -11,15 +11,16 @@
 //! ```
 
 use crate::mcap_sink::{
-    CaseDefinitionMessage, CaseResultMessage, LEVEL_WARNING, LogMessage, ModelMessage, StudyMessage, SummaryMessage,
-    TOPIC_CASE_DEFINITION, TOPIC_CASE_RESULT, TOPIC_LOG, TOPIC_MODEL, TOPIC_STUDY, TOPIC_SUMMARY,
+    CaseDefinitionMessage, CaseResultMessage, FlutterMessage, LEVEL_WARNING, LogMessage, ModelMessage, StudyMessage,
+    SummaryMessage, TOPIC_CASE_DEFINITION, TOPIC_CASE_FLUTTER, TOPIC_CASE_RESULT, TOPIC_LOG, TOPIC_MODEL, TOPIC_STUDY,
+    TOPIC_SUMMARY,
 };
 use crate::{Sinks, VizError, write_atomic};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use wingdiv_core::results::{
-    CaseResult, ClaimResult, DivergenceMode, ElementShape, Event, GridShape, NaturalMode, Observer, RootSummary,
-    StudyInfo, StudySummary, Verdict,
+    CaseFlutter, CaseResult, ClaimResult, DivergenceMode, ElementShape, Event, FlutterShape, GridShape, NaturalMode,
+    Observer, RootSummary, StudyInfo, StudySummary, Verdict,
 };
 
 /// A recording that could not be read.
@@ -331,6 +332,76 @@ fn verdict(path: &Path, s: &str) -> Result<Verdict, ReplayError> {
     }
 }
 
+/// A case's flutter analysis from its `/case/flutter` message (the shape on its model).
+fn flutter_of(
+    path: &Path,
+    models: &BTreeMap<u32, ModelMessage>,
+    f: &FlutterMessage,
+) -> Result<CaseFlutter, ReplayError> {
+    let shape = match &f.shape {
+        None => None,
+        Some(s) => {
+            let k = models.get(&s.model).ok_or_else(|| ReplayError::Missing {
+                path: path.to_path_buf(),
+                what: format!(
+                    "case {} flutter refers to model {} with no {TOPIC_MODEL} message",
+                    f.index, s.model
+                ),
+            })?;
+            if s.real.len() != k.node_ids.len() || s.imag.len() != k.node_ids.len() {
+                return Err(ReplayError::Message {
+                    path: path.to_path_buf(),
+                    topic: TOPIC_CASE_FLUTTER.into(),
+                    sequence: f.index as u32,
+                    message: format!(
+                        "{} / {} translations for the {} nodes of model {}",
+                        s.real.len(),
+                        s.imag.len(),
+                        k.node_ids.len(),
+                        s.model
+                    ),
+                });
+            }
+            Some(FlutterShape {
+                grids: k
+                    .node_ids
+                    .iter()
+                    .zip(&k.node_positions)
+                    .zip(&s.real)
+                    .map(|((g, x), t)| GridShape { grid: *g, x: *x, t: *t })
+                    .collect(),
+                imag: s.imag.clone(),
+                elements: k
+                    .elements
+                    .iter()
+                    .map(|e| ElementShape {
+                        id: e.id,
+                        card: e.card.clone(),
+                        grids: e.grids.clone(),
+                    })
+                    .collect(),
+                box_points: k.box_points.clone(),
+                box_corners: k.box_corners.clone(),
+            })
+        }
+    };
+    Ok(CaseFlutter {
+        method: f.method.clone(),
+        aero: f.aero.clone(),
+        mach: f.mach,
+        density: f.density,
+        ref_chord: f.ref_chord,
+        natural_hz: f.natural_hz.clone(),
+        flutter: f.flutter.clone(),
+        divergence: f.divergence.clone(),
+        crossings: f.crossings.clone(),
+        branches: f.branches.clone(),
+        notes: f.notes.clone(),
+        shape,
+        stored: f.stored,
+    })
+}
+
 /// Read a recording.
 pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
     let bytes = std::fs::read(path).map_err(|source| ReplayError::Io {
@@ -345,6 +416,7 @@ pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
     let mut models: BTreeMap<u32, ModelMessage> = BTreeMap::new();
     let mut definitions: BTreeMap<usize, CaseDefinitionMessage> = BTreeMap::new();
     let mut results: BTreeMap<usize, (u64, CaseResultMessage)> = BTreeMap::new();
+    let mut flutters: BTreeMap<usize, FlutterMessage> = BTreeMap::new();
     let mut summary: Option<SummaryMessage> = None;
     let mut log = Vec::new();
     for m in stream {
@@ -365,6 +437,10 @@ pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
             TOPIC_CASE_RESULT => {
                 let r: CaseResultMessage = parse(path, &m)?;
                 results.insert(r.index, (m.log_time, r));
+            }
+            TOPIC_CASE_FLUTTER => {
+                let f: FlutterMessage = parse(path, &m)?;
+                flutters.insert(f.index, f);
             }
             TOPIC_SUMMARY => summary = Some(parse(path, &m)?),
             TOPIC_LOG => {
@@ -447,6 +523,10 @@ pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
                 })
             }
         };
+        let flutter = match flutters.get(&index) {
+            None => None,
+            Some(f) => Some(flutter_of(path, &models, f)?),
+        };
         out.push(CaseResult {
             index,
             case: d.case.clone(),
@@ -477,6 +557,13 @@ pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
                 })
                 .collect(),
             mode,
+            flutter_speed: flutter.as_ref().and_then(|f| f.flutter.as_ref()).map(|x| x.speed),
+            flutter_speed_fts: flutter.as_ref().and_then(|f| f.flutter.as_ref()).map(|x| x.speed_fts),
+            flutter_hz: flutter
+                .as_ref()
+                .and_then(|f| f.flutter.as_ref())
+                .map(|x| x.frequency_hz),
+            flutter,
             error: r.error.clone(),
         });
         completed_ns.push(t);

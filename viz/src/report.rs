@@ -63,6 +63,7 @@ pub fn report_markdown(
     let _ = writeln!(md, "- every case: `results.csv`, `results.json`\n");
 
     summary_table(&mut md, results);
+    flutter_section(&mut md, info, results);
     claims_section(&mut md, claims);
 
     if !failed.is_empty() {
@@ -192,6 +193,96 @@ fn summary_table(md: &mut String, results: &[&CaseResult]) {
             }
             let _ = writeln!(md, "| {} |", row.join(" | "));
         }
+    }
+    md.push('\n');
+}
+
+/// With flutter: the mass model, and per layup and sweep the fiber angle that maximises the
+/// lower of U_D and U_F.
+fn flutter_section(md: &mut String, info: &StudyInfo, results: &[&CaseResult]) {
+    let ok: Vec<&CaseResult> = results.iter().copied().filter(|r| r.error.is_none()).collect();
+    let Some(f) = ok.iter().find_map(|r| r.flutter.as_ref()) else {
+        return;
+    };
+    let _ = writeln!(
+        md,
+        "## Divergence and flutter
+"
+    );
+    let _ = writeln!(
+        md,
+        "Flutter ({} method, {} at Mach {}, the {} lowest natural modes, lumped mass, density {:.6e} model units) \
+         is wingdiv's extension: the thesis solves divergence only and gives the wing no mass. The generated \
+         wing's mass model: aluminum 0.100 lb/in³ (skins, webs, caps, ribs), graphite/epoxy plies 0.057 lb/in³, \
+         no non-structural mass unless `[model.thesis] nsm_skin_lb_in2` says otherwise. U_F is the lowest \
+         velocity where a branch's damping g crosses zero (root-found between the listed velocities); \"none\" \
+         means no crossing in the study's velocity range.\n",
+        f.method,
+        f.aero,
+        f.mach,
+        f.natural_hz.len(),
+        f.density
+    );
+    let groups = crate::plots::flutter_groups(&ok);
+    if groups.is_empty() {
+        md.push('\n');
+        return;
+    }
+    let _ = writeln!(
+        md,
+        "Per layup and sweep (baseline configuration): the fiber angle that maximises the lower of U_D and U_F, \
+         with U_D and U_F there; a wing that neither diverges nor flutters in range counts as the velocity range's \
+         top.\n"
+    );
+    let _ = writeln!(
+        md,
+        "| layup | Λ (deg) | best θ (deg) | min(U_D, U_F) (ft/s) | U_D (ft/s) | U_F (ft/s) | f_F (Hz) | limited by |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+    for (_, text, sweep, at) in groups {
+        let top = at
+            .iter()
+            .filter_map(|r| r.flutter.as_ref())
+            .flat_map(|f| f.branches.iter().flat_map(|b| b.speed.iter().copied()))
+            .fold(f64::NAN, f64::max);
+        let lower = |r: &CaseResult| -> f64 {
+            let d = r.speed_fts.unwrap_or(f64::INFINITY);
+            let u = r.flutter_speed_fts.unwrap_or(f64::INFINITY);
+            d.min(u)
+        };
+        let best = at.iter().copied().max_by(|a, b| {
+            lower(a)
+                .total_cmp(&lower(b))
+                .then(b.fiber_deg.unwrap_or(0.0).total_cmp(&a.fiber_deg.unwrap_or(0.0)))
+        });
+        let Some(r) = best else {
+            continue;
+        };
+        let m = lower(r);
+        let limited = match (r.speed_fts, r.flutter_speed_fts) {
+            (Some(d), Some(u)) if d <= u => "divergence",
+            (Some(_), Some(_)) => "flutter",
+            (Some(_), None) => "divergence",
+            (None, Some(_)) => "flutter",
+            (None, None) => "neither in range",
+        };
+        let opt = |x: Option<f64>, d: usize| x.map_or("none".to_string(), |v| fmt(v, d));
+        let _ = writeln!(
+            md,
+            "| {text} | {} | {} | {} | {} | {} | {} | {limited} |",
+            fmt(sweep, 0),
+            r.fiber_deg.map_or("-".into(), |t| fmt(t, 0)),
+            if m.is_finite() {
+                fmt(m, 1)
+            } else if top.is_finite() {
+                format!("> {} {}", fmt(top, 0), info.speed_unit)
+            } else {
+                "-".into()
+            },
+            opt(r.speed_fts, 1),
+            opt(r.flutter_speed_fts, 1),
+            opt(r.flutter_hz, 2),
+        );
     }
     md.push('\n');
 }

@@ -6,6 +6,7 @@
 //! case, skin, skin_element, layup, sweep_deg, fiber_deg, aero, spline, symmetry, mach,
 //! param_<key>...   (one per extra study parameter, keys sorted)
 //! diverges, q, q_psi, speed_fts, speed, ratio,
+//! flutter_speed, flutter_speed_fts, flutter_hz   (only when the study asks for flutter)
 //! root<i>_q, root<i>_imag, root<i>_kind ...   (i = 1.. the most roots any case reports)
 //! error
 //! ```
@@ -13,7 +14,8 @@
 //! `q` is in the model's pressure unit and `speed` in the study's speed unit (see `StudyInfo`).
 //! A value that does not exist is an empty field: `fiber_deg` without fibers, `q`, `q_psi`,
 //! `speed_fts`, `speed` where the wing does not diverge, `ratio` where either case of the ratio does
-//! not diverge. Numbers use Rust's shortest round-trip form. Fields holding a comma, a quote
+//! not diverge, the flutter columns where no flutter crossing lies in the velocity range (or
+//! the flutter analysis failed: see `error`). Numbers use Rust's shortest round-trip form. Fields holding a comma, a quote
 //! or a line break are quoted (RFC 4180). In the JSON the same absences are `null`.
 
 use crate::{VizError, write_atomic};
@@ -33,6 +35,11 @@ pub fn csv_string(results: &[&CaseResult]) -> String {
         .flat_map(|r| r.params.keys().map(String::as_str))
         .collect();
     let n_roots = results.iter().map(|r| r.roots.len()).max().unwrap_or(0);
+    // The flutter columns appear when the study asked for flutter: some case carries an
+    // analysis (or failed in one).
+    let flutter = results
+        .iter()
+        .any(|r| r.flutter.is_some() || r.error.as_deref().is_some_and(|e| e.starts_with("flutter")));
     let mut header: Vec<String> = [
         "case",
         "skin",
@@ -54,6 +61,9 @@ pub fn csv_string(results: &[&CaseResult]) -> String {
             .iter()
             .map(|s| s.to_string()),
     );
+    if flutter {
+        header.extend(["flutter_speed", "flutter_speed_fts", "flutter_hz"].map(String::from));
+    }
     for i in 1..=n_roots {
         header.extend([format!("root{i}_q"), format!("root{i}_imag"), format!("root{i}_kind")]);
     }
@@ -83,6 +93,9 @@ pub fn csv_string(results: &[&CaseResult]) -> String {
             opt(r.speed),
             opt(r.ratio),
         ]);
+        if flutter {
+            row.extend([opt(r.flutter_speed), opt(r.flutter_speed_fts), opt(r.flutter_hz)]);
+        }
         for i in 0..n_roots {
             match r.roots.get(i) {
                 Some(root) => row.extend([num(root.q), num(root.imag), root.kind.to_string()]),

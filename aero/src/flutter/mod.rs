@@ -234,6 +234,9 @@ pub struct Crossing {
     pub k: f64,
     /// Dynamic pressure there.
     pub dynamic_pressure: f64,
+    /// The modal eigenvector there (largest component 1): the flutter mode, or for
+    /// divergence the real null vector of `K - q Re Q(0)`.
+    pub shape: DVector<C64>,
 }
 
 impl Crossing {
@@ -246,8 +249,26 @@ impl Crossing {
             frequency_hz: r.frequency_hz,
             k: r.k,
             dynamic_pressure: 0.5 * rho * r.velocity * r.velocity,
+            shape: r.shape.clone(),
         }
     }
+}
+
+/// The real null vector of `K - q Re Q(0)` (the divergence mode in modal coordinates), from
+/// the SVD's smallest singular value; largest component 1.
+fn divergence_shape(sys: &ModalSystem, aero: &dyn Aerodynamics, q: f64) -> Result<DVector<C64>, FlutterError> {
+    let q0 = aero.q(0.0)?.map(|z| z.re);
+    let a = &sys.stiffness - q0 * q;
+    let svd = a.svd(false, true);
+    let v_t = svd
+        .v_t
+        .ok_or_else(|| FlutterError::Eigen("divergence mode: the SVD gave no vectors".into()))?;
+    let (imin, _) = svd
+        .singular_values
+        .iter()
+        .enumerate()
+        .fold((0, f64::INFINITY), |b, (i, s)| if *s < b.1 { (i, *s) } else { b });
+    Ok(normalise(v_t.row(imin).transpose().map(C64::from)))
 }
 
 /// The kind of a crossing.
@@ -611,6 +632,12 @@ pub fn divergence_pressures(sys: &ModalSystem, aero: &dyn Aerodynamics) -> Resul
     Ok(qs)
 }
 
+/// Damping at or below which a row is neutral, not unstable: a mode with no aerodynamic
+/// coupling (an in-plane mode of a wing box, whose motion has no normal component on the
+/// boxes) keeps `g` at round-off, about 1e-14, changing sign from row to row; those sign
+/// changes are not crossings. A physical instability passes 1e-8 at once.
+pub const G_NEUTRAL: f64 = 1e-8;
+
 /// The crossings of the PK branches (see the module documentation), lowest velocity first.
 pub fn pk_crossings(
     sys: &ModalSystem,
@@ -625,27 +652,14 @@ pub fn pk_crossings(
     for br in branches {
         for w in br.rows.windows(2) {
             let (a, z) = (&w[0], &w[1]);
-            if !(a.converged && z.converged && a.damping <= 0.0 && z.damping > 0.0) || a.density != z.density {
+            if !(a.converged && z.converged && a.damping <= 0.0 && z.damping > G_NEUTRAL) || a.density != z.density {
                 continue;
             }
             let rho = a.density;
             if z.real {
-                // a real root goes unstable: static divergence, from the determinant
-                let (lo, hi) = (a.velocity.min(z.velocity), a.velocity.max(z.velocity));
-                if let Some(q) = divergence
-                    .iter()
-                    .copied()
-                    .find(|q| (lo * (1.0 - 1e-9)..=hi * (1.0 + 1e-9)).contains(&(2.0 * q / rho).sqrt()))
-                {
-                    out.push(Crossing {
-                        kind: CrossingKind::Divergence,
-                        mode: br.mode,
-                        velocity: (2.0 * q / rho).sqrt(),
-                        frequency_hz: 0.0,
-                        k: 0.0,
-                        dynamic_pressure: q,
-                    });
-                }
+                // a real root goes unstable: static divergence, found below from the
+                // determinant for every branch at once (the tracked real root may be the
+                // stable one of a pair that split)
                 continue;
             }
             if a.real {
@@ -708,6 +722,53 @@ pub fn pk_crossings(
             }
         }
     }
+    // Divergence: every root of det(K - q Re Q(0)) = 0 whose velocity lies in the listed range
+    // of a density, credited to the branch that is a real root just beyond it (else the first
+    // branch real anywhere, else branch 1).
+    let mut densities: Vec<f64> = Vec::new();
+    for r in branches.iter().flat_map(|b| b.rows.iter()) {
+        if !densities.contains(&r.density) {
+            densities.push(r.density);
+        }
+    }
+    for rho in densities {
+        let vs: Vec<f64> = branches
+            .iter()
+            .flat_map(|b| b.rows.iter())
+            .filter(|r| r.density == rho)
+            .map(|r| r.velocity)
+            .collect();
+        let (lo, hi) = vs
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |a, v| (a.0.min(*v), a.1.max(*v)));
+        for &q in &divergence {
+            let v = (2.0 * q / rho).sqrt();
+            if !(v >= lo * (1.0 - 1e-9) && v <= hi * (1.0 + 1e-9)) {
+                continue;
+            }
+            let beyond = |b: &Branch| {
+                b.rows
+                    .iter()
+                    .filter(|r| r.density == rho && r.velocity >= v)
+                    .min_by(|x, y| x.velocity.total_cmp(&y.velocity))
+                    .is_some_and(|r| r.real)
+            };
+            let mode = branches
+                .iter()
+                .find(|b| beyond(b))
+                .or_else(|| branches.iter().find(|b| b.rows.iter().any(|r| r.real)))
+                .map_or(1, |b| b.mode);
+            out.push(Crossing {
+                kind: CrossingKind::Divergence,
+                mode,
+                velocity: v,
+                frequency_hz: 0.0,
+                k: 0.0,
+                dynamic_pressure: q,
+                shape: divergence_shape(sys, aero, q)?,
+            });
+        }
+    }
     out.sort_by(|a, b| a.velocity.total_cmp(&b.velocity));
     Ok(out)
 }
@@ -726,7 +787,7 @@ pub fn k_crossings(
             let (a, z) = (&w[0], &w[1]);
             // stable -> unstable as the velocity rises
             let (lo, hi) = if a.velocity <= z.velocity { (a, z) } else { (z, a) };
-            if !(lo.damping <= 0.0 && hi.damping > 0.0) {
+            if !(lo.damping <= 0.0 && hi.damping > G_NEUTRAL) {
                 continue;
             }
             let rho = lo.density;

@@ -84,8 +84,10 @@ pub struct BannermanWing {
     pub skin: Skin,
     /// Skin element type.
     pub skin_element: SkinElement,
-    /// Material density (lbf s^2 / in^4) for modes; 0 for none.
-    pub rho: f64,
+    /// Give the structure mass (for natural modes and flutter): the densities and the
+    /// non-structural skin mass of [`WingDimensions`]; `false`: massless (statics and
+    /// divergence do not need mass).
+    pub mass: bool,
 }
 
 impl Default for BannermanWing {
@@ -94,7 +96,7 @@ impl Default for BannermanWing {
             sweep_deg: 0.0,
             skin: Skin::Aluminum,
             skin_element: SkinElement::Cquad4,
-            rho: 0.0,
+            mass: false,
         }
     }
 }
@@ -138,7 +140,22 @@ pub struct WingDimensions {
     pub nu_al: f64,
     /// The ply's plane-stress stiffness in fibre axes: Q11, Q12, Q22, Q66 (psi).
     pub q_ply_psi: [f64; 4],
+    /// Weight density of the aluminum (skins, webs, caps, ribs; lb/in^3; 0.100, 2024/7075).
+    /// The thesis gives no mass: this mass model is wingdiv's extension, used only where
+    /// [`BannermanWing::mass`] asks for mass (natural modes, flutter).
+    pub density_al_lb_in3: f64,
+    /// Weight density of the graphite/epoxy plies (lb/in^3; 0.057, about 1.58 g/cm^3, typical
+    /// of AS4 and T300 laminates at 60 % fibre volume).
+    pub density_ply_lb_in3: f64,
+    /// Non-structural mass per unit area of each skin (upper and lower; lb/in^2 as weight;
+    /// 0): fuel, paint, systems, spread over the skin elements (the PQUAD2/PSHELL NSM field,
+    /// split evenly over a laminate's plies).
+    pub nsm_skin_lb_in2: f64,
 }
+
+/// Standard gravity (in/s^2): weight densities (lb/in^3) divided by it give the model's mass
+/// densities (lbf s^2/in^4).
+pub const G_IN_S2: f64 = 386.088_582_677_165_4;
 
 impl Default for WingDimensions {
     fn default() -> Self {
@@ -159,9 +176,17 @@ impl Default for WingDimensions {
             e_al_psi: E_AL_PSI,
             nu_al: NU_AL,
             q_ply_psi: Q_PLY_PSI,
+            density_al_lb_in3: DENSITY_AL_LB_IN3,
+            density_ply_lb_in3: DENSITY_PLY_LB_IN3,
+            nsm_skin_lb_in2: 0.0,
         }
     }
 }
+
+/// Aluminum weight density (lb/in^3), the mass model's default.
+pub const DENSITY_AL_LB_IN3: f64 = 0.1;
+/// Graphite/epoxy ply weight density (lb/in^3), the mass model's default.
+pub const DENSITY_PLY_LB_IN3: f64 = 0.057;
 
 impl WingDimensions {
     /// Bay length along the spar (in).
@@ -259,6 +284,17 @@ impl WingDimensions {
                 v.push(format!("{name} = {x}: expected a positive number"));
             }
         }
+        for (name, x) in [
+            ("density_al_lb_in3", self.density_al_lb_in3),
+            ("density_ply_lb_in3", self.density_ply_lb_in3),
+            ("nsm_skin_lb_in2", self.nsm_skin_lb_in2),
+        ] {
+            if !(x.is_finite() && x >= 0.0) {
+                v.push(format!(
+                    "{name} = {x}: expected a number >= 0 (weight per volume or area, lb)"
+                ));
+            }
+        }
         if !(self.nu_al > -1.0 && self.nu_al < 0.5) {
             v.push(format!("nu_al = {}: expected -1 < nu < 0.5", self.nu_al));
         }
@@ -339,19 +375,61 @@ impl BannermanWing {
         self.cards_with(&WingDimensions::default())
     }
 
-    /// The GRID cards of `nodes` then the aluminum MAT1 (id 1), with the density field (blank
-    /// when `rho` is 0) for the ply MAT2.
-    fn grid_and_mat1_cards(&self, nodes: &[(u32, [f64; 3])], dims: &WingDimensions) -> (Vec<Card>, Field) {
+    /// A mass field: `value` (weight) over g, blank without mass or for 0.
+    fn mass_field(&self, weight: f64) -> Field {
+        if self.mass && weight > 0.0 {
+            r(weight / G_IN_S2)
+        } else {
+            Field::Blank
+        }
+    }
+
+    /// The GRID cards of `nodes` then the aluminum MAT1 (id 1; its density field blank
+    /// without mass).
+    fn grid_and_mat1_cards(&self, nodes: &[(u32, [f64; 3])], dims: &WingDimensions) -> Vec<Card> {
         let mut v = Vec::new();
         for (id, x) in nodes {
             v.push(c("GRID", vec![i(*id), Field::Blank, r(x[0]), r(x[1]), r(x[2])]));
         }
-        let rho = if self.rho > 0.0 { r(self.rho) } else { Field::Blank };
         v.push(c(
             "MAT1",
-            vec![i(1), r(dims.e_al_psi), Field::Blank, r(dims.nu_al), rho.clone()],
+            vec![
+                i(1),
+                r(dims.e_al_psi),
+                Field::Blank,
+                r(dims.nu_al),
+                self.mass_field(dims.density_al_lb_in3),
+            ],
         ));
-        (v, rho)
+        v
+    }
+
+    /// The skin property (PQUAD2 or PSHELL id 1) of material `mid`, thickness `t`, with
+    /// `nsm_weight` (lb/in^2) as its NSM (the field only where there is mass).
+    fn skin_property_card(&self, mid: u32, t: f64, nsm_weight: f64) -> Card {
+        let nsm = self.mass_field(nsm_weight);
+        let has = !matches!(nsm, Field::Blank);
+        match self.skin_element {
+            SkinElement::Cquad2 => {
+                let mut f = vec![i(1), i(mid), r(t)];
+                if has {
+                    f.push(nsm);
+                }
+                c("PQUAD2", f)
+            }
+            SkinElement::Cquad4 => {
+                let mut f = vec![i(1), i(mid), r(t), i(mid), r(1.0)];
+                if has {
+                    f.extend([Field::Blank, Field::Blank, nsm]);
+                }
+                c("PSHELL", f)
+            }
+        }
+    }
+
+    /// The aluminum skin property (PQUAD2 or PSHELL id 1, material 1).
+    fn aluminum_skin_card(&self, dims: &WingDimensions) -> Card {
+        self.skin_property_card(1, dims.t_skin_al_in, dims.nsm_skin_lb_in2)
     }
 
     /// `PARAM,WDDRILL,HB` for CQUAD4 skins: the thesis study's CQUAD4 skins keep the
@@ -364,17 +442,24 @@ impl BannermanWing {
             .then(|| c("PARAM", vec![Field::Str("WDDRILL".into()), Field::Str("HB".into())]))
     }
 
-    /// The ply property (PQUAD2 or PSHELL, id 1, one ply thick) and its MAT2 (id 2, density `rho`).
-    fn ply_property_cards(&self, dims: &WingDimensions, rho: Field) -> [Card; 2] {
+    /// The ply property (PQUAD2 or PSHELL, id 1, one ply thick, the skin's NSM split over
+    /// `n_plies`) and its MAT2 (id 2, the ply density).
+    fn ply_property_cards(&self, dims: &WingDimensions, n_plies: usize) -> [Card; 2] {
         let q = dims.q_ply_psi;
         [
-            match self.skin_element {
-                SkinElement::Cquad2 => c("PQUAD2", vec![i(1), i(2), r(dims.t_ply_in)]),
-                SkinElement::Cquad4 => c("PSHELL", vec![i(1), i(2), r(dims.t_ply_in), i(2), r(1.0)]),
-            },
+            self.skin_property_card(2, dims.t_ply_in, dims.nsm_skin_lb_in2 / n_plies.max(1) as f64),
             c(
                 "MAT2",
-                vec![i(2), r(q[0]), r(q[1]), r(0.0), r(q[2]), r(0.0), r(q[3]), rho],
+                vec![
+                    i(2),
+                    r(q[0]),
+                    r(q[1]),
+                    r(0.0),
+                    r(q[2]),
+                    r(0.0),
+                    r(q[3]),
+                    self.mass_field(dims.density_ply_lb_in3),
+                ],
             ),
         ]
     }
@@ -389,7 +474,7 @@ impl BannermanWing {
         }
         let nb = dims.n_bays;
         let nodes = self.nodes_with(dims);
-        let (mut v, rho) = self.grid_and_mat1_cards(&nodes, dims);
+        let mut v = self.grid_and_mat1_cards(&nodes, dims);
         v.extend(self.drilling_param());
         let skins: Vec<(u32, [u32; 4])> = (0..nb)
             .map(|k| {
@@ -415,10 +500,7 @@ impl BannermanWing {
                 for (eid, g) in &skins {
                     v.push(c(skin_card, vec![i(*eid), i(1), i(g[0]), i(g[1]), i(g[2]), i(g[3])]));
                 }
-                v.push(match self.skin_element {
-                    SkinElement::Cquad2 => c("PQUAD2", vec![i(1), i(1), r(dims.t_skin_al_in)]),
-                    SkinElement::Cquad4 => c("PSHELL", vec![i(1), i(1), r(dims.t_skin_al_in), i(1), r(1.0)]),
-                });
+                v.push(self.aluminum_skin_card(dims));
             }
             Skin::Plies(angles) => {
                 for (p, theta) in angles.iter().enumerate() {
@@ -431,7 +513,7 @@ impl BannermanWing {
                         ));
                     }
                 }
-                v.extend(self.ply_property_cards(dims, rho));
+                v.extend(self.ply_property_cards(dims, angles.len()));
             }
         }
         for k in 0..nb {
@@ -531,7 +613,7 @@ impl BannermanWing {
         let (ss, cs) = (dims.span_subdiv.max(1), dims.chord_subdiv.max(1));
         let g = |i: u32, j: u32, up: bool| refined_grid_id(nc, i, j, up);
         let nodes = self.refined_nodes(dims);
-        let (mut v, rho) = self.grid_and_mat1_cards(&nodes, dims);
+        let mut v = self.grid_and_mat1_cards(&nodes, dims);
         v.extend(self.drilling_param());
         let mut eid = 0u32;
         let mut next = || {
@@ -559,10 +641,7 @@ impl BannermanWing {
                 for q in &skins {
                     v.push(c(skin_card, vec![i(next()), i(1), i(q[0]), i(q[1]), i(q[2]), i(q[3])]));
                 }
-                v.push(match self.skin_element {
-                    SkinElement::Cquad2 => c("PQUAD2", vec![i(1), i(1), r(dims.t_skin_al_in)]),
-                    SkinElement::Cquad4 => c("PSHELL", vec![i(1), i(1), r(dims.t_skin_al_in), i(1), r(1.0)]),
-                });
+                v.push(self.aluminum_skin_card(dims));
             }
             Skin::Plies(angles) => {
                 for theta in angles {
@@ -574,7 +653,7 @@ impl BannermanWing {
                         ));
                     }
                 }
-                v.extend(self.ply_property_cards(dims, rho));
+                v.extend(self.ply_property_cards(dims, angles.len()));
             }
         }
         let spars: Vec<u32> = (0..dims.n_spars).map(|m| m * cs).collect();

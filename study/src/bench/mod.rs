@@ -681,7 +681,7 @@ pub fn export_deck(o: &ExportOptions, path: &Path) -> Result<(usize, usize), Job
         sweep_deg: o.sweep_deg,
         skin: skin_of(&o.skin)?,
         skin_element: o.skin_element,
-        rho: 0.0,
+        mass: false,
     };
     let mut model = wing.model_with(&d)?;
     // Skins lie in planes of constant z and no element has drilling stiffness: constrain R3

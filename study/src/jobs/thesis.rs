@@ -6,10 +6,13 @@ use super::JobError;
 use serde_json::{Value, json};
 use std::path::Path;
 use wingdiv_core::bulk::{CaseControl, FieldFormat, Requests, write_deck};
-use wingdiv_core::generate::bannerman::{BannermanWing, upper_load_nodes};
+use wingdiv_core::generate::bannerman::{BannermanWing, G_IN_S2, WingDimensions, upper_load_nodes};
 use wingdiv_core::{Dof, DofRef, MassKind, Model, Modes, NodeId, SolveOptions, Structure};
 
-/// Aluminum density as a mass density (lbf s^2 / in^4): 0.1 lb/in^3 over g = 386.1 in/s^2.
+/// Aluminum density as a mass density (lbf s^2 / in^4): 0.1 lb/in^3 over g = 386.1 in/s^2,
+/// as in the reference decks (`tools/reference/make_decks.py`); the generator's mass model
+/// divides weight densities by its own g, so the weight density it is given is this times
+/// that g.
 const RHO_AL: f64 = 0.1 / 386.1;
 
 /// Write `model` to `path` as a SOL 101 deck (small fields, written whole or not at all) under
@@ -62,10 +65,13 @@ pub struct ThesisRun {
 pub fn run(sweep_deg: f64, export_bdf: Option<&Path>) -> Result<ThesisRun, JobError> {
     let wing = BannermanWing {
         sweep_deg,
-        rho: RHO_AL,
+        mass: true,
         ..Default::default()
     };
-    let model = wing.model()?;
+    let model = wing.model_with(&WingDimensions {
+        density_al_lb_in3: RHO_AL * G_IN_S2,
+        ..WingDimensions::default()
+    })?;
     if let Some(p) = export_bdf {
         let mut case = CaseControl::default();
         case.global.spc = Some(1);

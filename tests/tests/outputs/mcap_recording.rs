@@ -36,7 +36,7 @@ use wingdiv_viz::mcap_sink::{self, Compression, McapObserver, mcap, schemas};
 /// Every violation of `value` against `schema`, by an independent JSON Schema validator
 /// (`boon`, draft 2020-12), each as its instance location and message (the leaves of the
 /// validator's error tree).
-fn validate(schema: &serde_json::Value, value: &serde_json::Value) -> Vec<String> {
+pub(super) fn validate(schema: &serde_json::Value, value: &serde_json::Value) -> Vec<String> {
     let mut schemas = boon::Schemas::new();
     let mut compiler = boon::Compiler::new();
     let url = "urn:wingdiv:schema";
@@ -63,7 +63,7 @@ fn validate(schema: &serde_json::Value, value: &serde_json::Value) -> Vec<String
 }
 use wingdiv_viz::{OutputObserver, Sinks, read_recording};
 
-fn scratch(name: &str) -> PathBuf {
+pub(super) fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::create_dir_all(&dir);

@@ -104,6 +104,10 @@ fn case(
         ratio: None,
         roots,
         mode: None,
+        flutter_speed: None,
+        flutter_speed_fts: None,
+        flutter_hz: None,
+        flutter: None,
         error: None,
     }
 }

@@ -83,7 +83,7 @@ fn composite_case1_theta20_sweep30() {
         sweep_deg: 30.0,
         skin: Skin::Plies(layup(1, 20.0)),
         skin_element: SkinElement::Cquad2,
-        rho: 0.0,
+        mass: false,
     };
     compare(&wing, "bannerman_comp_quad2_case1_th20_sweep30");
 }
@@ -120,7 +120,7 @@ mod refined {
                 sweep_deg: 30.0,
                 skin: Skin::Plies(layup(2, 20.0)),
                 skin_element: SkinElement::Cquad2,
-                rho: 0.0,
+                mass: false,
             },
         ] {
             let d = WingDimensions::default();
@@ -282,7 +282,7 @@ fn parallel_assembly_is_bit_identical() {
         sweep_deg: 30.0,
         skin: Skin::Plies(layup(1, 20.0)),
         skin_element: SkinElement::Cquad4,
-        rho: 1e-4,
+        mass: true,
     }
     .model_with(&d)
     .expect("refined composite");

@@ -115,7 +115,7 @@ fn cases() -> Vec<Case> {
             sweep_deg: 30.0,
             skin: Skin::Plies(layup(2, 25.0)),
             skin_element: SkinElement::Cquad2,
-            rho: 0.0,
+            mass: false,
         },
     ));
     out

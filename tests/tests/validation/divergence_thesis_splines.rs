@@ -61,7 +61,7 @@ fn direct_and_indirect_methods_on_the_thesis_wing() {
             sweep_deg: sweep,
             skin: Skin::Aluminum,
             skin_element: SkinElement::Cquad2,
-            rho: 0.0,
+            mass: false,
         }
         .model()
         .unwrap();

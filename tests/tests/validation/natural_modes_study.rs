@@ -3,7 +3,7 @@
 //!
 //! Source: wingdiv's thesis wing (generator, `shared/BANNERMAN.md`), aluminum skins (CQUAD2)
 //! at Λ = 15 deg, with the density the study gives it for natural modes
-//! (`THESIS_RHO_LBFS2_IN4`, aluminum's 0.1 lb/in³ / g) and lumped mass.
+//! (the generator's mass model: aluminum 0.1 lb/in³ / g) and lumped mass.
 //!
 //! Checked:
 //! - the study's 4 natural modes (core's shift-invert Lanczos) against a dense generalised

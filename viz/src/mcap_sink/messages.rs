@@ -7,8 +7,8 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use wingdiv_core::results::{
-    CaseResult, ClaimResult, DivergenceMode, LayupKind, RootKind, SkinElement, SkinKind, SplineKind, StudyInfo,
-    Symmetry, Verdict,
+    CaseFlutter, CaseResult, ClaimResult, DivergenceMode, FlutterBranch, FlutterCrossing, LayupKind, RootKind,
+    SkinElement, SkinKind, SplineKind, StudyInfo, Symmetry, Verdict,
 };
 
 /// `/study`: what the study is (the fields of [`StudyInfo`]), and which program wrote it.
@@ -156,6 +156,86 @@ pub struct CaseResultMessage {
     pub mode: Option<ModeMessage>,
     /// Why the case failed, if it did.
     pub error: Option<String>,
+}
+
+/// `/case/flutter`: the flutter analysis of one case (`[output] flutter = true`), the fields of
+/// [`CaseFlutter`] with its flutter mode on the nodes of a [`ModelMessage`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct FlutterMessage {
+    /// Stable case index (0-based), as in `/case/definition`.
+    pub index: usize,
+    /// Case label.
+    pub case: String,
+    /// `PK`, `PKNL`, `K` or `KE`.
+    pub method: String,
+    /// The unsteady aero model.
+    pub aero: String,
+    /// Mach number.
+    pub mach: f64,
+    /// Density (model mass / length³).
+    pub density: f64,
+    /// Reference chord of k (model length).
+    pub ref_chord: f64,
+    /// Natural frequencies of the modal basis (Hz).
+    pub natural_hz: Vec<f64>,
+    /// The lowest flutter crossing (null: none in the velocity range).
+    pub flutter: Option<FlutterCrossing>,
+    /// The modal basis' lowest divergence crossing.
+    pub divergence: Option<FlutterCrossing>,
+    /// Every crossing, lowest velocity first.
+    pub crossings: Vec<FlutterCrossing>,
+    /// The V-g-f branches.
+    pub branches: Vec<FlutterBranch>,
+    /// What the analysis noticed.
+    pub notes: Vec<String>,
+    /// Whether results.json stores the branches (`[output] modes = true`).
+    pub stored: bool,
+    /// The flutter mode at the lowest flutter crossing, if drawn.
+    pub shape: Option<FlutterShapeMessage>,
+}
+
+/// A flutter mode on a model's nodes: translation `real + i imag` (largest |u| = 1), drawn at
+/// phase φ as `real cos φ - imag sin φ`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[schemars(deny_unknown_fields)]
+pub struct FlutterShapeMessage {
+    /// The [`ModelMessage::model`] id.
+    pub model: u32,
+    /// Real part per node (basic axes), node order.
+    pub real: Vec<[f64; 3]>,
+    /// Imaginary part per node, node order.
+    pub imag: Vec<[f64; 3]>,
+}
+
+impl FlutterMessage {
+    /// The message of a case's analysis, its shape on model `model` (if drawn).
+    pub fn from_flutter(index: usize, case: &str, f: &CaseFlutter, model: Option<u32>) -> FlutterMessage {
+        FlutterMessage {
+            index,
+            case: case.to_string(),
+            method: f.method.clone(),
+            aero: f.aero.clone(),
+            mach: f.mach,
+            density: f.density,
+            ref_chord: f.ref_chord,
+            natural_hz: f.natural_hz.clone(),
+            flutter: f.flutter.clone(),
+            divergence: f.divergence.clone(),
+            crossings: f.crossings.clone(),
+            branches: f.branches.clone(),
+            notes: f.notes.clone(),
+            stored: f.stored,
+            shape: match (&f.shape, model) {
+                (Some(s), Some(model)) => Some(FlutterShapeMessage {
+                    model,
+                    real: s.grids.iter().map(|g| g.t).collect(),
+                    imag: s.imag.clone(),
+                }),
+                _ => None,
+            },
+        }
+    }
 }
 
 /// One element's connectivity.
@@ -342,6 +422,27 @@ impl ModelMessage {
                 .collect(),
             box_points: m.box_points.clone(),
             box_corners: m.box_corners.clone(),
+        }
+    }
+
+    /// The geometry of a flutter mode, as model `model` first used by case `first_case`.
+    pub fn from_flutter_shape(model: u32, first_case: usize, s: &wingdiv_core::results::FlutterShape) -> ModelMessage {
+        ModelMessage {
+            model,
+            first_case,
+            node_ids: s.grids.iter().map(|g| g.grid).collect(),
+            node_positions: s.grids.iter().map(|g| g.x).collect(),
+            elements: s
+                .elements
+                .iter()
+                .map(|e| ElementMessage {
+                    id: e.id,
+                    card: e.card.clone(),
+                    grids: e.grids.clone(),
+                })
+                .collect(),
+            box_points: s.box_points.clone(),
+            box_corners: s.box_corners.clone(),
         }
     }
 

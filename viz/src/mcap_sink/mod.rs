@@ -5,6 +5,7 @@
 //!          ──CaseFinished──> /model            (ModelMessage, when a case's mode brings a new geometry)
 //!                            /case/definition  (CaseDefinitionMessage, once per case)
 //!                            /case/result      (CaseResultMessage, once per case)
+//!                            /case/flutter     (FlutterMessage, per case with a flutter analysis)
 //!          ──Log/Warning───> /log              (foxglove.Log)
 //!          ──StudyFinished─> /study/summary    (SummaryMessage: ratios, claims, cancelled)
 //! ```
@@ -44,6 +45,8 @@ pub const TOPIC_MODEL: &str = "/model";
 pub const TOPIC_CASE_DEFINITION: &str = "/case/definition";
 /// Topic of the case results ([`CaseResultMessage`]).
 pub const TOPIC_CASE_RESULT: &str = "/case/result";
+/// Topic of the case flutter analyses ([`FlutterMessage`]).
+pub const TOPIC_CASE_FLUTTER: &str = "/case/flutter";
 /// Topic of the end-of-run summary ([`SummaryMessage`]).
 pub const TOPIC_SUMMARY: &str = "/study/summary";
 /// Topic of the run's log and warnings ([`LogMessage`], Foxglove's `foxglove.Log`).

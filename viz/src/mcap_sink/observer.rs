@@ -213,6 +213,20 @@ impl McapObserver {
                     error: r.error.clone(),
                 };
                 o.write(TOPIC_CASE_RESULT, seq, t, &msg)?;
+                if let Some(f) = &r.flutter {
+                    let model = match &f.shape {
+                        Some(s) => {
+                            Some(o.model_id(ModelMessage::from_flutter_shape(o.models.len() as u32, r.index, s), t)?)
+                        }
+                        None => None,
+                    };
+                    o.write(
+                        TOPIC_CASE_FLUTTER,
+                        seq,
+                        t,
+                        &FlutterMessage::from_flutter(r.index, &r.case, f, model),
+                    )?;
+                }
                 if self.flush_every.is_some_and(|d| o.last_flush.elapsed() >= d) {
                     o.writer.flush().map_err(|e| io_error(&o.tmp, e))?;
                     o.last_flush = std::time::Instant::now();
@@ -290,10 +304,9 @@ impl Open {
             .map_err(|e| io_error(&self.tmp, e))
     }
 
-    /// The mode arrays of case `index`, writing its geometry to `/model` if it is new.
-    fn mode_message(&mut self, index: usize, m: &DivergenceMode, t: u64) -> Result<ModeMessage, VizError> {
-        let candidate = ModelMessage::from_mode(self.models.len() as u32, index, m);
-        let id = match self.models.iter().find(|k| k.same_geometry(&candidate)) {
+    /// The id of geometry `candidate`, writing it to `/model` if it is new.
+    fn model_id(&mut self, candidate: ModelMessage, t: u64) -> Result<u32, VizError> {
+        Ok(match self.models.iter().find(|k| k.same_geometry(&candidate)) {
             Some(k) => k.model,
             None => {
                 self.write(TOPIC_MODEL, None, t, &candidate)?;
@@ -301,7 +314,12 @@ impl Open {
                 self.models.push(candidate);
                 id
             }
-        };
+        })
+    }
+
+    /// The mode arrays of case `index`, writing its geometry to `/model` if it is new.
+    fn mode_message(&mut self, index: usize, m: &DivergenceMode, t: u64) -> Result<ModeMessage, VizError> {
+        let id = self.model_id(ModelMessage::from_mode(self.models.len() as u32, index, m), t)?;
         Ok(ModeMessage {
             model: id,
             box_angles: m.box_angles.clone(),

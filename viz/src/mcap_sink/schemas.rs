@@ -31,6 +31,11 @@ pub fn schemas() -> Vec<(&'static str, &'static str, Value)> {
             schema::<CaseResultMessage>("wingdiv.CaseResult"),
         ),
         (
+            TOPIC_CASE_FLUTTER,
+            "wingdiv.CaseFlutter",
+            schema::<FlutterMessage>("wingdiv.CaseFlutter"),
+        ),
+        (
             TOPIC_SUMMARY,
             "wingdiv.Summary",
             schema::<SummaryMessage>("wingdiv.Summary"),

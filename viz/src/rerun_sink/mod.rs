@@ -24,8 +24,14 @@
 //!   /animation/skin, /animation/lines     the animated divergence mode, on phase_deg only
 //!   /animation/natural_{k}/skin, .../lines natural mode k (1 = lowest), on phase_deg only;
 //!   /animation/natural_{k}/info           TextDocument: its frequency (static)
+//!   /animation/flutter/skin, .../lines    the flutter mode at U_F (complex: re cos φ - im sin φ),
+//!   /animation/flutter/info               on phase_deg only; its case, U_F and f_F (static)
+//!   /plots/U_F/{group}/sweep_{deg}        Scalars: U_F (study speed unit) per case
+//!   /plots/flutter/g/mode_{k}             Scalars: damping g of branch k of the animated flutter
+//!   /plots/flutter/f/mode_{k}             case, and its frequency (Hz), on the speed_milli timeline
 //!
 //!   timelines: case (index), sweep_mdeg, fiber_mdeg (millidegrees), phase_deg (animation),
+//!              speed_milli (V-g/V-f: velocity in thousandths of the speed unit),
 //!              log_line (the /log lines)
 //! ```
 
@@ -37,7 +43,7 @@ use rerun::RecordingStream;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
-use wingdiv_core::results::{CaseResult, DivergenceMode, Event, Observer, StudyInfo, StudySummary};
+use wingdiv_core::results::{CaseFlutter, CaseResult, DivergenceMode, Event, Observer, StudyInfo, StudySummary};
 
 /// The recording's application id (the viewer groups recordings by it).
 pub const APP_ID: &str = "wingdiv";
@@ -259,6 +265,13 @@ pub fn log_series_style(rec: &RecordingStream, group: &str, sweep_deg: f64, spee
             .with_widths([2.0]),
     )?;
     rec.log_static(
+        format!("plots/U_F/{group}/{sweep}"),
+        &rerun::SeriesLines::new()
+            .with_colors([color])
+            .with_names([format!("U_F {group} Λ={sweep_deg}° ({speed_unit})")])
+            .with_widths([2.0]),
+    )?;
+    rec.log_static(
         format!("plots/ratio/{group}/{sweep}"),
         &rerun::SeriesLines::new()
             .with_colors([color])
@@ -350,6 +363,9 @@ pub fn log_scalars(rec: &RecordingStream, r: &CaseResult) -> LogResult {
     if let Some(x) = r.ratio {
         rec.log(format!("plots/ratio/{group}/{sweep}"), &rerun::Scalars::single(x))?;
     }
+    if let Some(u) = r.flutter_speed {
+        rec.log(format!("plots/U_F/{group}/{sweep}"), &rerun::Scalars::single(u))?;
+    }
     Ok(())
 }
 
@@ -416,6 +432,73 @@ pub fn log_natural_animation(rec: &RecordingStream, mode: &DivergenceMode, facto
     Ok(())
 }
 
+/// The geometry of a flutter shape as a [`DivergenceMode`] (its translations the real part),
+/// for drawing.
+fn flutter_geometry(f: &wingdiv_core::results::FlutterShape) -> DivergenceMode {
+    DivergenceMode {
+        box_angles: vec![0.0; f.box_points.len()],
+        box_points: f.box_points.clone(),
+        grids: f.grids.clone(),
+        elements: f.elements.clone(),
+        box_corners: f.box_corners.clone(),
+        box_forces: Vec::new(),
+        natural_modes: Vec::new(),
+        stored: false,
+    }
+}
+
+/// Log the flutter mode of case `r` animated over one period on `phase_deg` (the complex
+/// translation `u` drawn as `Re(u e^{iφ})`, largest |u| at `fraction` of the extent), its
+/// caption, and the V-g and V-f branches of its analysis on the `speed_milli` timeline.
+pub fn log_flutter(rec: &RecordingStream, r: &CaseResult, f: &CaseFlutter, fraction: f64, steps: u32) -> LogResult {
+    let steps = steps.max(1);
+    if let (Some(shape), Some(x)) = (&f.shape, &f.flutter) {
+        let geometry = flutter_geometry(shape);
+        let factor = fraction * extent(&geometry);
+        rec.log_static(
+            "animation/flutter/info",
+            &rerun::TextDocument::new(format!(
+                "flutter mode of {}: U_F = {:.6} (speed unit), f_F = {:.4} Hz, k = {:.4}, branch {} ({} {}, M {})",
+                r.case, x.speed, x.frequency_hz, x.k, x.mode, f.method, f.aero, f.mach
+            )),
+        )?;
+        for i in 0..steps {
+            let phase_deg = 360.0 * f64::from(i) / f64::from(steps);
+            let (c, s) = (phase_deg.to_radians().cos(), phase_deg.to_radians().sin());
+            let t: Vec<[f64; 3]> = shape
+                .grids
+                .iter()
+                .zip(&shape.imag)
+                .map(|(g, im)| [0, 1, 2].map(|k| g.t[k] * c - im[k] * s))
+                .collect();
+            rec.reset_time();
+            rec.set_time_sequence("phase_deg", phase_deg.round() as i64);
+            let drawn = StructureShape::with_translations(&geometry, &t, factor);
+            rec.log("animation/flutter/skin", &rerun::Mesh3D::from(&drawn))?;
+            rec.log("animation/flutter/lines", &rerun::LineStrips3D::from(&drawn))?;
+        }
+    }
+    for b in &f.branches {
+        rec.reset_time();
+        rec.log_static(
+            format!("plots/flutter/g/mode_{}", b.mode),
+            &rerun::SeriesLines::new().with_names([format!("g, branch {}", b.mode)]),
+        )?;
+        rec.log_static(
+            format!("plots/flutter/f/mode_{}", b.mode),
+            &rerun::SeriesLines::new().with_names([format!("f (Hz), branch {}", b.mode)]),
+        )?;
+        for ((v, g), hz) in b.speed.iter().zip(&b.damping).zip(&b.frequency_hz) {
+            rec.reset_time();
+            rec.set_time_sequence("speed_milli", (v * 1000.0).round() as i64);
+            rec.log(format!("plots/flutter/g/mode_{}", b.mode), &rerun::Scalars::single(*g))?;
+            rec.log(format!("plots/flutter/f/mode_{}", b.mode), &rerun::Scalars::single(*hz))?;
+        }
+    }
+    rec.reset_time();
+    Ok(())
+}
+
 /// Send the default layout: the 3D view of `wing_base` in a tab beside a 3D view of the
 /// animations (`/animation/**`, on `phase_deg`), above the U_D and ratio plots and the log; the
 /// time panel on `timeline` (e.g. `fiber_mdeg`), the blueprint and selection panels collapsed.
@@ -432,11 +515,27 @@ pub fn send_blueprint(rec: &RecordingStream, wing_base: Option<&str>, timeline: 
     let view3d = Spatial3DView::new("wing").with_origin("/").with_contents(contents);
     let modes = Spatial3DView::new("modes (phase_deg): divergence, natural 1, 2, ...")
         .with_origin("/")
-        .with_contents(["+ /animation/**"]);
-    let views = Tabs::new([view3d.into(), modes.into()]);
+        .with_contents(["+ /animation/**", "- /animation/flutter/**"]);
+    let flutter = Spatial3DView::new("flutter mode (phase_deg)")
+        .with_origin("/")
+        .with_contents(["+ /animation/flutter/**"]);
+    let views = Tabs::new([view3d.into(), modes.into(), flutter.into()]);
     let plots = Horizontal::new([
-        TimeSeriesView::new("U_D").with_origin("/plots/U_D").into(),
-        TimeSeriesView::new("U_D / U_D(θ=0)").with_origin("/plots/ratio").into(),
+        Tabs::new([
+            TimeSeriesView::new("U_D").with_origin("/plots/U_D").into(),
+            TimeSeriesView::new("U_F").with_origin("/plots/U_F").into(),
+        ])
+        .into(),
+        Tabs::new([
+            TimeSeriesView::new("U_D / U_D(θ=0)").with_origin("/plots/ratio").into(),
+            TimeSeriesView::new("V-g (speed_milli)")
+                .with_origin("/plots/flutter/g")
+                .into(),
+            TimeSeriesView::new("V-f (speed_milli)")
+                .with_origin("/plots/flutter/f")
+                .into(),
+        ])
+        .into(),
         TextLogView::new("log").into(),
     ]);
     let root = Vertical::new([views.into(), plots.into()]).with_row_shares([0.62, 0.38]);
@@ -557,10 +656,27 @@ impl RerunObserver {
         self.keep(res);
     }
 
+    /// The flutter animation and V-g/V-f plots of one case (`animate_case`, or the lowest
+    /// index with a flutter crossing).
+    fn animate_flutter(&mut self, s: &StudySummary) {
+        let wanted = |r: &&CaseResult| self.options.animate_case.is_none_or(|i| i == r.index);
+        let Some((r, f)) = s
+            .results
+            .iter()
+            .filter(wanted)
+            .find_map(|r| r.flutter.as_ref().filter(|f| f.shape.is_some()).map(|f| (r, f)))
+        else {
+            return;
+        };
+        let res = log_flutter(&self.rec, r, f, self.options.mode_fraction, self.options.phase_steps);
+        self.keep(res);
+    }
+
     fn finish(&mut self, s: &StudySummary) {
         if !self.animated {
             self.animate(s);
         }
+        self.animate_flutter(s);
         self.first_mode = s
             .results
             .iter()

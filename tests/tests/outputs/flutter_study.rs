@@ -1,0 +1,216 @@
+//! Flutter in a study (issue 16, "in studies and recordings"): `[output] flutter = true` and
+//! the `[flutter]` table on the generated thesis wing, its columns in results.csv, the
+//! `/case/flutter` channel of the MCAP recording, the replay, and the divergence cross-check.
+//!
+//! Study: the thesis wing (generator, mass model: aluminum 0.100 lb/in³, graphite/epoxy
+//! 0.057 lb/in³), CQUAD2 skins, thesis lattice and indirect spline for the divergence root;
+//! flutter by the doublet lattice (quartic kernel) on the thesis outline refined to 2 strips per
+//! bay and 8 chordwise boxes with the surface spline, PK at sea level, M 0.
+//!
+//! Checked:
+//! - **divergence cross-check** (the issue's "divergence speed within 0.5 % of the SOL 144
+//!   root"): the flutter basis' zero-frequency crossing of the forward-swept (30 deg)
+//!   aluminum and case-1 (θ = 0) wings against the static divergence root of the *whole*
+//!   structure (no modal truncation) with the same refined lattice, surface spline and the
+//!   doublet lattice's steady limit, computed here independently of the flutter code
+//!   (`AeroelasticSystem` dense roots). Tolerance 0.5 %: the only difference is the modal
+//!   truncation to 16 modes (the deck test of D10-02-3A forward-swept shows 4e-6 at 10
+//!   modes; this wing box's torsion is spread over more modes);
+//! - results.csv carries `flutter_speed`, `flutter_speed_fts`, `flutter_hz` equal to
+//!   results.json's numbers, and an aft-swept composite case flutters without diverging;
+//! - every `/case/flutter` message validates against its channel's schema (boon), and the
+//!   replay rebuilds results.csv, results.json, report.md and the figures byte for byte,
+//!   with the flutter analyses (branches, crossings, mode shape) equal;
+//! - the report has the "Divergence and flutter" section and a `flutter_case1_L30` figure;
+//! - a `[flutter]` table without `[output] flutter = true`, `flutter = true` without the
+//!   table, and an unknown method are errors naming their line.
+
+use super::mcap_recording::{scratch, validate};
+use wingdiv_aero::divergence::AeroelasticSystem;
+use wingdiv_aero::spline::{SplineSet, SurfaceSpline};
+use wingdiv_core::error::ErrorClass;
+use wingdiv_core::results::Fanout;
+use wingdiv_study::{RunOptions, Study, case_system, run, thesis_lattice_with};
+use wingdiv_viz::mcap_sink::{self, McapObserver, mcap, schemas};
+use wingdiv_viz::{OutputObserver, Sinks, read_recording};
+
+const STUDY: &str = r#"
+name = "flutter-study"
+[model]
+source = "thesis"
+[flight]
+density = 0.002377
+units = "in-lbf-s"
+speed_unit = "ft/s"
+[output]
+sinks = ["tables", "plots", "report", "mcap"]
+flutter = true
+natural_modes = 2
+[flutter]
+velocities = { from = 100, to = 2500, step = 100 }
+modes = 16
+boxes = [2, 8]
+k = [0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.5, 0.6, 0.8, 1.0, 1.5]
+[aero_settings]
+thesis-lattice = { aligned_limit = true }
+[[cases]]
+combine = "zip"
+layup = ["aluminum", "case1", "case1"]
+skin_element = "cquad2"
+sweep_deg = [30, 30, -15]
+fiber_deg = [0, 0, 20]
+"#;
+
+fn study(dir: &std::path::Path) -> Study {
+    let mut s = Study::parse(STUDY, "flutter-study.toml", std::path::Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    s.info.output_dir = dir.display().to_string();
+    s
+}
+
+#[test]
+fn study_flutter_columns_recording_replay_and_divergence_cross_check() {
+    let dir = scratch("flutter-study");
+    let original = dir.join("run");
+    let study = study(&original);
+    let outputs = OutputObserver::new(&original, Sinks::all());
+    let written = outputs.outcome();
+    let mut sinks = Fanout::new().with(outputs).with(McapObserver::new(&original));
+    let summary = run(&study, &RunOptions::default(), &mut sinks);
+    drop(sinks);
+    let files = match written.lock().expect("lock").take() {
+        Some(Ok(f)) => f,
+        other => panic!("outputs: {other:?}"),
+    };
+    assert_eq!(summary.results.len(), 3);
+    for r in &summary.results {
+        assert!(r.error.is_none(), "{}: {:?}", r.case, r.error);
+        assert!(r.flutter.is_some(), "{}: no flutter analysis", r.case);
+    }
+
+    // The divergence cross-check: whole structure, same refined lattice and spline, the
+    // doublet lattice's steady limit.
+    let f = study.flutter.as_ref().expect("flutter");
+    for r in summary.results.iter().filter(|r| r.sweep_deg == 30.0) {
+        let spec = &study.cases[r.index];
+        let sys = case_system(&study, spec).unwrap_or_else(|e| panic!("{e}"));
+        let wingdiv_study::ModelSource::Thesis(p) = &study.source else {
+            panic!("thesis source")
+        };
+        let (per_bay, chord) = f.boxes.expect("boxes");
+        let lattice = thesis_lattice_with(p, r.sweep_deg, per_bay, chord).expect("lattice");
+        let spline = SurfaceSpline {
+            reach_chords: 0.5 * chord as f64 + 1.0,
+            ..Default::default()
+        };
+        let rows = SplineSet::single("surface", Box::new(spline), &lattice)
+            .build(&sys.structure, &lattice)
+            .expect("spline");
+        let dl = wingdiv_aero::registry::build("doublet-lattice", &serde_json::Value::Null).expect("dlm");
+        let q = dl
+            .force_matrix(&lattice, &wingdiv_aero::Flow::mach(0.0))
+            .expect("steady");
+        let joined = AeroelasticSystem::new(&sys.structure, &rows.d, &rows.alpha, q).expect("system");
+        let q_static = joined.dense_roots().expect("roots").q_divergence().expect("diverges");
+        let modal = r
+            .flutter
+            .as_ref()
+            .and_then(|f| f.divergence.as_ref())
+            .unwrap_or_else(|| panic!("{}: no divergence crossing of the flutter basis", r.case));
+        let gap = (modal.dynamic_pressure - q_static).abs() / q_static;
+        eprintln!(
+            "{}: basis divergence q = {:.6} psi, whole structure {:.6} psi, gap {gap:.2e}; U_F {:?} ft/s",
+            r.case, modal.dynamic_pressure, q_static, r.flutter_speed_fts
+        );
+        assert!(gap < 5e-3, "{}: gap {gap:.3e}", r.case);
+    }
+    // An aft-swept tailored wing (case 1, θ = 20) does not diverge, but flutters.
+    let aft = &summary.results[2];
+    assert!(!aft.diverges, "{} diverges", aft.case);
+    assert!(aft.flutter_speed_fts.is_some(), "{} has no flutter speed", aft.case);
+
+    // results.csv: the flutter columns, equal to results.json's numbers.
+    let csv = std::fs::read_to_string(original.join("results.csv")).expect("csv");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .unwrap_or_else(|| panic!("no {name}"))
+    };
+    let (cs, cf, ch) = (col("flutter_speed"), col("flutter_speed_fts"), col("flutter_hz"));
+    assert_eq!(cs, col("ratio") + 1, "flutter columns beside the divergence ones");
+    for (line, r) in lines.zip(&summary.results) {
+        let v: Vec<&str> = line.split(',').collect();
+        let num = |i: usize| v[i].parse::<f64>().ok();
+        assert_eq!(num(cs), r.flutter_speed, "{}", r.case);
+        assert_eq!(num(cf), r.flutter_speed_fts, "{}", r.case);
+        assert_eq!(num(ch), r.flutter_hz, "{}", r.case);
+    }
+
+    // The recording: every /case/flutter message validates against its schema.
+    let bytes = std::fs::read(original.join(mcap_sink::MCAP_FILE)).expect("mcap");
+    let schema = schemas()
+        .into_iter()
+        .find(|(t, _, _)| *t == mcap_sink::TOPIC_CASE_FLUTTER)
+        .expect("flutter schema")
+        .2;
+    let mut n = 0;
+    for m in mcap::MessageStream::new(&bytes).expect("stream") {
+        let m = m.expect("message");
+        if m.channel.topic == mcap_sink::TOPIC_CASE_FLUTTER {
+            let v: serde_json::Value = serde_json::from_slice(&m.data).expect("json");
+            let bad = validate(&schema, &v);
+            assert!(bad.is_empty(), "{bad:?}");
+            n += 1;
+        }
+    }
+    assert_eq!(n, 3, "one /case/flutter message per case");
+
+    // The replay: the flutter analyses and every output, byte for byte.
+    let rec = read_recording(&original.join(mcap_sink::MCAP_FILE)).unwrap_or_else(|e| panic!("{e}"));
+    for (a, b) in rec.results.iter().zip(&summary.results) {
+        assert_eq!(a.flutter, b.flutter, "{}", a.case);
+        assert_eq!(a.flutter_speed, b.flutter_speed);
+        let f = b.flutter.as_ref().expect("flutter");
+        assert_eq!(
+            f.flutter.is_some(),
+            f.shape.is_some(),
+            "{}: a flutter mode per crossing",
+            b.case
+        );
+    }
+    let replayed = dir.join("replay");
+    let again = rec
+        .write_outputs(&replayed, &Sinks::all())
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(again.len(), files.len());
+    for file in &files {
+        let name = file.file_name().expect("name");
+        let a = std::fs::read(file).expect("original");
+        let b = std::fs::read(replayed.join(name)).expect("replayed");
+        assert!(a == b, "{} differs after replay", name.to_string_lossy());
+    }
+    let report = std::fs::read_to_string(original.join("report.md")).expect("report");
+    assert!(report.contains("## Divergence and flutter"), "{report}");
+    assert!(files.iter().any(|p| p.ends_with("flutter_case1_L30.png")), "{files:?}");
+}
+
+#[test]
+fn flutter_table_errors_name_their_line() {
+    let parse = |text: &str| Study::parse(text, "f.toml", std::path::Path::new(".")).expect_err("refused");
+    let no_flag = STUDY.replace("flutter = true\n", "");
+    let e = parse(&no_flag);
+    assert_eq!(e.class(), ErrorClass::Missing, "{e}");
+    assert!(e.to_string().contains("without [output] flutter = true"), "{e}");
+    let no_table = STUDY.split("[flutter]").next().expect("head").to_string() + "[[cases]]\nlayup = \"aluminum\"\n";
+    let e = parse(&no_table);
+    assert!(e.to_string().contains("needs a [flutter] table"), "{e}");
+    let bad = STUDY.replace("modes = 16", "modes = 16\nmethod = \"pks\"");
+    let e = parse(&bad);
+    assert_eq!(e.class(), ErrorClass::Range, "{e}");
+    assert!(
+        e.to_string().contains("line 16") && e.to_string().contains("expected pk, pknl, k or ke"),
+        "{e}"
+    );
+}

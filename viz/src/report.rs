@@ -213,8 +213,9 @@ fn flutter_section(md: &mut String, info: &StudyInfo, results: &[&CaseResult]) {
         md,
         "Flutter ({} method, {} at Mach {}, the {} lowest natural modes, lumped mass, density {:.6e} model units) \
          is wingdiv's extension: the thesis solves divergence only and gives the wing no mass. The generated \
-         wing's mass model: aluminum 0.100 lb/in³ (skins, webs, caps, ribs), graphite/epoxy plies 0.057 lb/in³, \
-         no non-structural mass unless `[model.thesis] nsm_skin_lb_in2` says otherwise. U_F is the lowest \
+         wing's mass model, by default (a study's `[model.thesis]` may change it): aluminum \
+         `density_al_lb_in3` = 0.100 lb/in³ (skins, webs, caps, ribs), graphite/epoxy plies `density_ply_lb_in3` = \
+         0.057 lb/in³, no non-structural mass (`nsm_skin_lb_in2` = 0). U_F is the lowest \
          velocity where a branch's damping g crosses zero (root-found between the listed velocities); \"none\" \
          means no crossing in the study's velocity range.\n",
         f.method,

@@ -245,11 +245,16 @@ pub(crate) fn run_group(
     } else {
         Vec::new()
     };
-    // The flutter basis, once for the group.
+    // The flutter basis, once for the group; each flutter analysis once per (symmetry, Mach,
+    // spline): it does not depend on the case's steady aero model, nor on its spline where
+    // the flutter lattice is refined (its own surface spline).
     let flutter_basis = study
         .flutter
         .as_ref()
         .map(|f| crate::case_flutter::basis(&structure, f.modes));
+    type FlutterKey = (String, u64, Option<SplineKind>);
+    let mut flutters: std::collections::BTreeMap<FlutterKey, Result<wingdiv_core::results::CaseFlutter, String>> =
+        Default::default();
     for c in cases {
         if stop() {
             return;
@@ -264,9 +269,28 @@ pub(crate) fn run_group(
                 if let Err(e) = solve_case(study, c, eigen, &structure, &lattice, rows, apf, &natural, &mut r) {
                     r.error = Some(e);
                 } else if let (Some(f), Some(basis)) = (&study.flutter, &flutter_basis) {
-                    let solved = basis.as_ref().map_err(Clone::clone).and_then(|b| {
-                        crate::case_flutter::solve(study, c, f, &structure, &lattice, rows, b, computes_modes(study))
-                    });
+                    let key = (
+                        c.symmetry.name().to_string(),
+                        f.mach.unwrap_or(c.mach).to_bits(),
+                        f.boxes.is_none().then_some(c.spline),
+                    );
+                    let solved = flutters
+                        .entry(key)
+                        .or_insert_with(|| {
+                            basis.as_ref().map_err(Clone::clone).and_then(|b| {
+                                crate::case_flutter::solve(
+                                    study,
+                                    c,
+                                    f,
+                                    &structure,
+                                    &lattice,
+                                    rows,
+                                    b,
+                                    computes_modes(study),
+                                )
+                            })
+                        })
+                        .clone();
                     match solved {
                         Ok(fl) => {
                             r.flutter_speed = fl.flutter.as_ref().map(|x| x.speed);
@@ -449,41 +473,61 @@ fn mode_of(
         Some(u) => u
             .nodes()
             .iter()
-            .map(|n| GridShape {
-                grid: n.0,
-                x: structure.geometry.position(*n).map_or([0.0; 3], |p| [p.x, p.y, p.z]),
-                t: u.translation(*n),
-            })
+            .map(|n| grid_shape(structure, *n, u.translation(*n)))
             .collect(),
         None => Vec::new(),
     };
     DivergenceMode {
         box_angles: angles.to_vec(),
-        box_points: lattice
-            .boxes
-            .iter()
-            .map(|b| {
-                let p = b.force_point();
-                [p.x, p.y, p.z]
-            })
-            .collect(),
+        box_points: box_points(lattice),
         grids,
-        elements: structure
-            .elements
-            .iter()
-            .map(|e| ElementShape {
-                id: e.id().0,
-                card: e.card().to_string(),
-                grids: e.nodes().iter().map(|n| n.0).collect(),
-            })
-            .collect(),
-        box_corners: lattice
-            .boxes
-            .iter()
-            .map(|b| b.corners.map(|c| [c.x, c.y, c.z]))
-            .collect(),
+        elements: element_shapes(structure),
+        box_corners: box_corners(lattice),
         box_forces: f.as_slice().to_vec(),
         natural_modes: Vec::new(),
         stored: true,
     }
+}
+
+/// A grid of `structure` with translation `t`, for drawing.
+pub(crate) fn grid_shape(structure: &Structure, n: NodeId, t: [f64; 3]) -> GridShape {
+    GridShape {
+        grid: n.0,
+        x: structure.geometry.position(n).map_or([0.0; 3], |p| [p.x, p.y, p.z]),
+        t,
+    }
+}
+
+/// Every element of `structure` (id, card, grids), for drawing.
+pub(crate) fn element_shapes(structure: &Structure) -> Vec<ElementShape> {
+    structure
+        .elements
+        .iter()
+        .map(|e| ElementShape {
+            id: e.id().0,
+            card: e.card().to_string(),
+            grids: e.nodes().iter().map(|n| n.0).collect(),
+        })
+        .collect()
+}
+
+/// The force point of every box (basic), box order.
+pub(crate) fn box_points(lattice: &Lattice) -> Vec<[f64; 3]> {
+    lattice
+        .boxes
+        .iter()
+        .map(|b| {
+            let p = b.force_point();
+            [p.x, p.y, p.z]
+        })
+        .collect()
+}
+
+/// The corners of every box (basic), box order.
+pub(crate) fn box_corners(lattice: &Lattice) -> Vec<[[f64; 3]; 4]> {
+    lattice
+        .boxes
+        .iter()
+        .map(|b| b.corners.map(|c| [c.x, c.y, c.z]))
+        .collect()
 }

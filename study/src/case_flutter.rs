@@ -12,6 +12,7 @@
 //! ```
 
 use crate::Study;
+use crate::case::{box_corners, box_points, element_shapes, grid_shape};
 use crate::expand::CaseSpec;
 use crate::flutter::{ExactGaf, GafBuilder, Theory};
 use crate::flutter_file::StudyFlutter;
@@ -23,7 +24,7 @@ use wingdiv_aero::flutter::{
 };
 use wingdiv_aero::spline::SplineMatrix;
 use wingdiv_aero::{C64, Flow, Lattice};
-use wingdiv_core::results::{CaseFlutter, ElementShape, FlutterBranch, FlutterCrossing, FlutterShape, GridShape};
+use wingdiv_core::results::{CaseFlutter, FlutterBranch, FlutterCrossing, FlutterShape};
 use wingdiv_core::{MassKind, NodeId, Structure};
 
 /// The modal basis of a structure for flutter.
@@ -132,7 +133,8 @@ pub(crate) fn solve(
                 crate::ModelSource::Deck { lattice, .. } => lattice.clone(),
                 crate::ModelSource::Stick(_) => {
                     return Err(
-                        "flutter: [flutter] boxes refines the thesis lattice; a stick source has its own strips (remove                          boxes)"
+                        "flutter: [flutter] boxes refines the thesis lattice; a stick source has its own strips (remove \
+                         boxes)"
                             .into(),
                     );
                 }
@@ -317,34 +319,11 @@ fn flutter_shape(structure: &Structure, lattice: &Lattice, basis: &FlutterBasis,
         grids: nodes
             .iter()
             .zip(&re)
-            .map(|(n, t)| GridShape {
-                grid: n.0,
-                x: structure.geometry.position(*n).map_or([0.0; 3], |p| [p.x, p.y, p.z]),
-                t: t.map(|v| v * s),
-            })
+            .map(|(n, t)| grid_shape(structure, *n, t.map(|v| v * s)))
             .collect(),
         imag: im.iter().map(|t| t.map(|v| v * s)).collect(),
-        elements: structure
-            .elements
-            .iter()
-            .map(|e| ElementShape {
-                id: e.id().0,
-                card: e.card().to_string(),
-                grids: e.nodes().iter().map(|n| n.0).collect(),
-            })
-            .collect(),
-        box_points: lattice
-            .boxes
-            .iter()
-            .map(|b| {
-                let p = b.force_point();
-                [p.x, p.y, p.z]
-            })
-            .collect(),
-        box_corners: lattice
-            .boxes
-            .iter()
-            .map(|b| b.corners.map(|c| [c.x, c.y, c.z]))
-            .collect(),
+        elements: element_shapes(structure),
+        box_points: box_points(lattice),
+        box_corners: box_corners(lattice),
     }
 }

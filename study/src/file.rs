@@ -219,11 +219,14 @@ pub fn speed_unit_fts(name: &str) -> Option<f64> {
     }
 }
 
+/// kg/m³ in one slug/ft³.
+pub const KG_M3_PER_SLUG_FT3: f64 = 515.378818;
+
 /// Slug/ft³ per density unit.
 pub fn density_unit_slugft3(name: &str) -> Option<f64> {
     match name {
         "slug/ft3" => Some(1.0),
-        "kg/m3" => Some(1.0 / 515.378818),
+        "kg/m3" => Some(1.0 / KG_M3_PER_SLUG_FT3),
         _ => None,
     }
 }

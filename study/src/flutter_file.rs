@@ -27,7 +27,7 @@
 //! For the K methods (`k`, `ke`) the V-g rows are the positive entries of `k` (the velocities
 //! follow from each root's frequency) and `velocities` only bounds the crossings reported.
 
-use crate::file::{density_unit_slugft3, speed_unit_fts, unit_system};
+use crate::file::{KG_M3_PER_SLUG_FT3, density_unit_slugft3, speed_unit_fts, unit_system};
 use crate::values::{Located, located, numbers};
 use serde::Deserialize;
 use toml::{Spanned, Value};
@@ -140,7 +140,7 @@ impl StudyFlutter {
                 format!("[flutter] density = {}: expected a positive number", d.get_ref()),
             ));
         }
-        let density = density_in_unit * slug * 515.378_818_5 / kgm3_per_model;
+        let density = density_in_unit * slug * KG_M3_PER_SLUG_FT3 / kgm3_per_model;
         let velocities = match &t.velocities {
             None => {
                 problems.push(located(

@@ -19,8 +19,8 @@ use crate::{Sinks, VizError, write_atomic};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use wingdiv_core::results::{
-    CaseFlutter, CaseResult, ClaimResult, DivergenceMode, ElementShape, Event, FlutterShape, GridShape, NaturalMode,
-    Observer, RootSummary, StudyInfo, StudySummary, Verdict,
+    CaseFlutter, CaseResult, ClaimResult, DivergenceMode, Event, FlutterShape, NaturalMode, Observer, RootSummary,
+    StudyInfo, StudySummary, Verdict,
 };
 
 /// A recording that could not be read.
@@ -363,23 +363,9 @@ fn flutter_of(
                 });
             }
             Some(FlutterShape {
-                grids: k
-                    .node_ids
-                    .iter()
-                    .zip(&k.node_positions)
-                    .zip(&s.real)
-                    .map(|((g, x), t)| GridShape { grid: *g, x: *x, t: *t })
-                    .collect(),
+                grids: k.grids(&s.real),
                 imag: s.imag.clone(),
-                elements: k
-                    .elements
-                    .iter()
-                    .map(|e| ElementShape {
-                        id: e.id,
-                        card: e.card.clone(),
-                        grids: e.grids.clone(),
-                    })
-                    .collect(),
+                elements: k.element_shapes(),
                 box_points: k.box_points.clone(),
                 box_corners: k.box_corners.clone(),
             })
@@ -492,22 +478,8 @@ pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
                 Some(DivergenceMode {
                     box_angles: m.box_angles.clone(),
                     box_points: k.box_points.clone(),
-                    grids: k
-                        .node_ids
-                        .iter()
-                        .zip(&k.node_positions)
-                        .zip(&m.translations)
-                        .map(|((g, x), t)| GridShape { grid: *g, x: *x, t: *t })
-                        .collect(),
-                    elements: k
-                        .elements
-                        .iter()
-                        .map(|e| ElementShape {
-                            id: e.id,
-                            card: e.card.clone(),
-                            grids: e.grids.clone(),
-                        })
-                        .collect(),
+                    grids: k.grids(&m.translations),
+                    elements: k.element_shapes(),
                     box_corners: k.box_corners.clone(),
                     box_forces: m.box_forces.clone(),
                     natural_modes: m

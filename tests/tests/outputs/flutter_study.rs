@@ -13,9 +13,10 @@
 //!   aluminum and case-1 (θ = 0) wings against the static divergence root of the *whole*
 //!   structure (no modal truncation) with the same refined lattice, surface spline and the
 //!   doublet lattice's steady limit, computed here independently of the flutter code
-//!   (`AeroelasticSystem` dense roots). Tolerance 0.5 %: the only difference is the modal
-//!   truncation to 16 modes (the deck test of D10-02-3A forward-swept shows 4e-6 at 10
-//!   modes; this wing box's torsion is spread over more modes);
+//!   (`AeroelasticSystem` dense roots). Measured 2.4e-4 (aluminum) and 2.9e-4 (case 1);
+//!   tolerance 1e-3, inside the 0.5 %: the only difference is the modal truncation
+//!   to 16 modes (both measured gaps lie above the whole structure's root, by 3e-4), and a
+//!   wrong spline row, box point or aero sign moves q_D by percents;
 //! - results.csv carries `flutter_speed`, `flutter_speed_fts`, `flutter_hz` equal to
 //!   results.json's numbers, and an aft-swept composite case flutters without diverging;
 //! - every `/case/flutter` message validates against its channel's schema (boon), and the
@@ -25,7 +26,7 @@
 //! - a `[flutter]` table without `[output] flutter = true`, `flutter = true` without the
 //!   table, and an unknown method are errors naming their line.
 
-use super::mcap_recording::{scratch, validate};
+use super::mcap_recording::{same_files, scratch, validate};
 use wingdiv_aero::divergence::AeroelasticSystem;
 use wingdiv_aero::spline::{SplineSet, SurfaceSpline};
 use wingdiv_core::error::ErrorClass;
@@ -121,7 +122,7 @@ fn study_flutter_columns_recording_replay_and_divergence_cross_check() {
             "{}: basis divergence q = {:.6} psi, whole structure {:.6} psi, gap {gap:.2e}; U_F {:?} ft/s",
             r.case, modal.dynamic_pressure, q_static, r.flutter_speed_fts
         );
-        assert!(gap < 5e-3, "{}: gap {gap:.3e}", r.case);
+        assert!(gap < 1e-3, "{}: gap {gap:.3e}", r.case);
     }
     // An aft-swept tailored wing (case 1, θ = 20) does not diverge, but flutters.
     let aft = &summary.results[2];
@@ -184,13 +185,7 @@ fn study_flutter_columns_recording_replay_and_divergence_cross_check() {
     let again = rec
         .write_outputs(&replayed, &Sinks::all())
         .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(again.len(), files.len());
-    for file in &files {
-        let name = file.file_name().expect("name");
-        let a = std::fs::read(file).expect("original");
-        let b = std::fs::read(replayed.join(name)).expect("replayed");
-        assert!(a == b, "{} differs after replay", name.to_string_lossy());
-    }
+    same_files(&files, &again, &replayed);
     let report = std::fs::read_to_string(original.join("report.md")).expect("report");
     assert!(report.contains("## Divergence and flutter"), "{report}");
     assert!(files.iter().any(|p| p.ends_with("flutter_case1_L30.png")), "{files:?}");

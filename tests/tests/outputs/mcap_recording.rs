@@ -63,6 +63,18 @@ pub(super) fn validate(schema: &serde_json::Value, value: &serde_json::Value) ->
 }
 use wingdiv_viz::{OutputObserver, Sinks, read_recording};
 
+/// The replay wrote as many files as the run (`again`), and each of the run's `files` has a
+/// byte-identical copy in `replayed`.
+pub(super) fn same_files(files: &[PathBuf], again: &[PathBuf], replayed: &Path) {
+    assert_eq!(again.len(), files.len());
+    for f in files {
+        let name = f.file_name().expect("name");
+        let a = std::fs::read(f).expect("original");
+        let b = std::fs::read(replayed.join(name)).expect("replayed");
+        assert!(a == b, "{} differs after replay", name.to_string_lossy());
+    }
+}
+
 pub(super) fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&dir);
@@ -366,13 +378,7 @@ fn replay_check(name: &str, modes: bool) {
     let again = rec
         .write_outputs(&replayed, &Sinks::all())
         .unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!(again.len(), files.len());
-    for f in &files {
-        let name = f.file_name().expect("name");
-        let a = std::fs::read(f).expect("original");
-        let b = std::fs::read(replayed.join(name)).expect("replayed");
-        assert!(a == b, "{} differs after replay", name.to_string_lossy());
-    }
+    same_files(&files, &again, &replayed);
     let csv = dir.join("table.csv");
     rec.write_csv_file(&csv).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(

@@ -426,3 +426,63 @@ mod refined_reference {
         check(name, "mystran", 5e-3, 2.0 * spread_r.max(1e-3));
     }
 }
+
+/// The generator's mass model (the thesis gives no mass; issue 16) against its closed form:
+/// the weight of every member of the unswept thesis wing summed by hand, over g.
+///
+/// Members (BANNERMAN.md, 6 bays of 30 in, box 25 x 4 in): two skins of 180 x 25 in²
+/// (aluminum 0.0525 in thick, or 10 plies of 0.00525 in), spar webs 2 x 180 x 4 in² x
+/// 0.06 in, rib webs 6 x 25 x 4 in² x 0.04 in, spar caps 4 x 180 in x 0.25 in², rib caps
+/// 12 x 25 in (stations 1..6, upper and lower) and verticals 14 x 4 in (stations 0..6, front
+/// and rear spar) x 0.0625 in², plus the non-structural mass on both skins.
+/// Densities: aluminum 0.100, plies 0.057 lb/in³. Tolerance 1e-12 relative: the same products
+/// summed in another order (the lumped mass puts each element's share on its grids; the
+/// rigid-body mass sums them back); a missing member, a ply density on the aluminum or the
+/// NSM on one skin only is off by > 1e-3.
+#[test]
+fn mass_model_is_the_members_weight_over_g() {
+    use wingdiv_core::MassKind;
+    use wingdiv_core::generate::bannerman::{G_IN_S2, WingDimensions};
+    let nsm = 0.002; // lb/in² on each skin
+    let (skin_area, t) = (2.0 * 180.0 * 25.0, 0.0525);
+    let frame_weight = 0.1
+        * (2.0 * 180.0 * 4.0 * 0.06
+            + 6.0 * 25.0 * 4.0 * 0.04
+            + 4.0 * 180.0 * 0.25
+            + (12.0 * 25.0 + 14.0 * 4.0) * 0.0625);
+    let dims = WingDimensions {
+        nsm_skin_lb_in2: nsm,
+        ..Default::default()
+    };
+    for (skin, skin_density) in [(Skin::Aluminum, 0.1), (Skin::Plies(layup(1, 20.0)), 0.057)] {
+        for element in [SkinElement::Cquad2, SkinElement::Cquad4] {
+            let weight = |mass: bool, dims: &WingDimensions| {
+                let model = BannermanWing {
+                    sweep_deg: 0.0,
+                    skin: skin.clone(),
+                    skin_element: element,
+                    mass,
+                }
+                .model_with(dims)
+                .expect("model");
+                let options = SolveOptions {
+                    spc_set: Some(1),
+                    ..Default::default()
+                };
+                let s = Structure::new(&model.build().expect("build"), &options).expect("structure");
+                s.mass_and_cg(MassKind::Lumped).0[2] * G_IN_S2
+            };
+            let expected = frame_weight + skin_area * (t * skin_density + nsm);
+            let got = weight(true, &dims);
+            assert!(
+                (got - expected).abs() <= 1e-12 * expected,
+                "{skin:?} {element:?}: {got} lb, closed form {expected} lb"
+            );
+            assert_eq!(
+                weight(false, &dims),
+                0.0,
+                "{skin:?} {element:?}: mass = false is massless"
+            );
+        }
+    }
+}

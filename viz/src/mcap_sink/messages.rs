@@ -7,8 +7,8 @@ use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use wingdiv_core::results::{
-    CaseFlutter, CaseResult, ClaimResult, DivergenceMode, FlutterBranch, FlutterCrossing, LayupKind, RootKind,
-    SkinElement, SkinKind, SplineKind, StudyInfo, Symmetry, Verdict,
+    CaseFlutter, CaseResult, ClaimResult, DivergenceMode, ElementShape, FlutterBranch, FlutterCrossing, FlutterShape,
+    GridShape, LayupKind, RootKind, SkinElement, SkinKind, SplineKind, StudyInfo, Symmetry, Verdict,
 };
 
 /// `/study`: what the study is (the fields of [`StudyInfo`]), and which program wrote it.
@@ -406,34 +406,28 @@ impl CaseDefinitionMessage {
 impl ModelMessage {
     /// The geometry of a mode, as model `model` first used by case `first_case`.
     pub fn from_mode(model: u32, first_case: usize, m: &DivergenceMode) -> ModelMessage {
-        ModelMessage {
-            model,
-            first_case,
-            node_ids: m.grids.iter().map(|g| g.grid).collect(),
-            node_positions: m.grids.iter().map(|g| g.x).collect(),
-            elements: m
-                .elements
-                .iter()
-                .map(|e| ElementMessage {
-                    id: e.id,
-                    card: e.card.clone(),
-                    grids: e.grids.clone(),
-                })
-                .collect(),
-            box_points: m.box_points.clone(),
-            box_corners: m.box_corners.clone(),
-        }
+        ModelMessage::from_parts(model, first_case, &m.grids, &m.elements, &m.box_points, &m.box_corners)
     }
 
     /// The geometry of a flutter mode, as model `model` first used by case `first_case`.
-    pub fn from_flutter_shape(model: u32, first_case: usize, s: &wingdiv_core::results::FlutterShape) -> ModelMessage {
+    pub fn from_flutter_shape(model: u32, first_case: usize, s: &FlutterShape) -> ModelMessage {
+        ModelMessage::from_parts(model, first_case, &s.grids, &s.elements, &s.box_points, &s.box_corners)
+    }
+
+    fn from_parts(
+        model: u32,
+        first_case: usize,
+        grids: &[GridShape],
+        elements: &[ElementShape],
+        box_points: &[[f64; 3]],
+        box_corners: &[[[f64; 3]; 4]],
+    ) -> ModelMessage {
         ModelMessage {
             model,
             first_case,
-            node_ids: s.grids.iter().map(|g| g.grid).collect(),
-            node_positions: s.grids.iter().map(|g| g.x).collect(),
-            elements: s
-                .elements
+            node_ids: grids.iter().map(|g| g.grid).collect(),
+            node_positions: grids.iter().map(|g| g.x).collect(),
+            elements: elements
                 .iter()
                 .map(|e| ElementMessage {
                     id: e.id,
@@ -441,9 +435,31 @@ impl ModelMessage {
                     grids: e.grids.clone(),
                 })
                 .collect(),
-            box_points: s.box_points.clone(),
-            box_corners: s.box_corners.clone(),
+            box_points: box_points.to_vec(),
+            box_corners: box_corners.to_vec(),
         }
+    }
+
+    /// The nodes with translations `t` (node order), back as grids.
+    pub fn grids(&self, t: &[[f64; 3]]) -> Vec<GridShape> {
+        self.node_ids
+            .iter()
+            .zip(&self.node_positions)
+            .zip(t)
+            .map(|((g, x), t)| GridShape { grid: *g, x: *x, t: *t })
+            .collect()
+    }
+
+    /// The elements, back as the core type.
+    pub fn element_shapes(&self) -> Vec<ElementShape> {
+        self.elements
+            .iter()
+            .map(|e| ElementShape {
+                id: e.id,
+                card: e.card.clone(),
+                grids: e.grids.clone(),
+            })
+            .collect()
     }
 
     /// Whether `m` has this geometry (ignoring the ids).

@@ -43,8 +43,10 @@ pub struct BenchArgs {
     #[arg(long, default_value_t = bench::SWEEP_DEG)]
     sweep_deg: f64,
     /// Run one stage only and merge it into `--out`/bench.json: `dlm` (the doublet-lattice
-    /// influence matrix and LU against PanelAero and NASTRAN-95, about a minute).
-    #[arg(long, value_parser = ["dlm"])]
+    /// influence matrix and LU against PanelAero and NASTRAN-95, about a minute) or `flutter`
+    /// (a 118,572-DOF wing box, 2,040 boxes, 20 modes, 8 k, 50 velocities: input to flutter
+    /// speed; `--quick`: a small wing).
+    #[arg(long, value_parser = ["dlm", "flutter"])]
     only: Option<String>,
     /// Rebuild the figure and the Markdown from `--out`/bench.json and the comparison JSON
     /// (no run).
@@ -86,6 +88,8 @@ pub fn run(a: &BenchArgs) -> Result<()> {
     }
     let report = if a.report_only {
         bench::read_report(&a.out)?
+    } else if a.only.as_deref() == Some("flutter") {
+        bench::run_flutter_only(&a.out, a.quick, &mut |l| eprintln!("{l}"))?
     } else if a.only.is_some() {
         bench::run_dlm_only(&a.out, a.quick, &mut |l| eprintln!("{l}"))?
     } else {

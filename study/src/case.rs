@@ -247,10 +247,11 @@ pub(crate) fn run_group(
     };
     // The flutter basis, once for the group; each flutter analysis once per (symmetry, Mach,
     // spline): it does not depend on the case's steady aero model, nor on its spline where
-    // the flutter lattice is refined (its own surface spline).
+    // the flutter lattice is refined (its own spline).
     let flutter_basis = study
         .flutter
         .as_ref()
+        .filter(|_| cases.iter().any(|c| c.flutter))
         .map(|f| crate::case_flutter::basis(&structure, f.modes));
     type FlutterKey = (String, u64, Option<SplineKind>);
     let mut flutters: std::collections::BTreeMap<FlutterKey, Result<wingdiv_core::results::CaseFlutter, String>> =
@@ -268,7 +269,7 @@ pub(crate) fn run_group(
             Ok((rows, apf)) => {
                 if let Err(e) = solve_case(study, c, eigen, &structure, &lattice, rows, apf, &natural, &mut r) {
                     r.error = Some(e);
-                } else if let (Some(f), Some(basis)) = (&study.flutter, &flutter_basis) {
+                } else if let (Some(f), Some(basis), true) = (&study.flutter, &flutter_basis, c.flutter) {
                     let key = (
                         c.symmetry.name().to_string(),
                         f.mach.unwrap_or(c.mach).to_bits(),
@@ -287,6 +288,7 @@ pub(crate) fn run_group(
                                     rows,
                                     b,
                                     computes_modes(study),
+                                    &mut |_| {},
                                 )
                             })
                         })

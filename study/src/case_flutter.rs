@@ -15,7 +15,7 @@ use crate::Study;
 use crate::case::{box_corners, box_points, element_shapes, grid_shape};
 use crate::expand::CaseSpec;
 use crate::flutter::{ExactGaf, GafBuilder, Theory};
-use crate::flutter_file::StudyFlutter;
+use crate::flutter_file::{BoxSpline, StudyFlutter};
 use nalgebra::DVector;
 use std::collections::BTreeMap;
 use std::sync::Mutex;
@@ -103,8 +103,20 @@ fn ref_chord(f: &StudyFlutter, lattice: &Lattice) -> Result<f64, String> {
     }
 }
 
+/// The upper spar-cap grids of every span row (root included), front spar first: the hard
+/// points of the plate spline of the flutter lattice.
+pub(crate) fn spar_cap_grids(p: &crate::ThesisParams) -> Vec<NodeId> {
+    let step = if p.is_thesis_layout() { 1 } else { p.chord_subdiv };
+    let spars = p.n_spars.max(2);
+    (0..p.n_rows())
+        .flat_map(|i| (0..spars).map(move |s| NodeId(p.grid_id(i, s * step, true))))
+        .collect()
+}
+
 /// Solve the flutter of case `c`: see the module documentation. `shape` draws the flutter
-/// mode on the grids (for the recordings).
+/// mode on the grids (for the recordings). `lap` is told when each stage ends (`spline`:
+/// the flutter lattice and its spline; `gaf`: the Q_hh table; `pk`: the branches and
+/// crossings), for the benchmark's stage times.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn solve(
     study: &Study,
@@ -115,6 +127,7 @@ pub(crate) fn solve(
     rows: &SplineMatrix,
     basis: &FlutterBasis,
     shape: bool,
+    lap: &mut dyn FnMut(&'static str),
 ) -> Result<CaseFlutter, String> {
     let settings = study
         .aero_settings
@@ -123,7 +136,7 @@ pub(crate) fn solve(
         .unwrap_or(serde_json::Value::Null);
     let model = wingdiv_aero::registry::build(&f.aero, &settings).map_err(|e| e.to_string())?;
     let mach = f.mach.unwrap_or(c.mach);
-    // The flutter lattice: the case's, or the thesis outline refined, on the surface spline.
+    // The flutter lattice: the case's, or the thesis outline refined, on its box_spline.
     let refined = match f.boxes {
         None => None,
         Some((per_bay, chord)) => {
@@ -140,15 +153,34 @@ pub(crate) fn solve(
                 }
             };
             let l = crate::case::thesis_lattice_with(&p, c.sweep_deg, per_bay, chord).map_err(|e| e.to_string())?;
-            let spline = wingdiv_aero::spline::SurfaceSpline {
-                // the outline reaches 0.25 c ahead of the front spar and 0.75 c behind the rear
-                // one (c the box width): a reach of half the chord's boxes covers it
-                reach_chords: 0.5 * chord as f64 + 1.0,
-                ..Default::default()
+            let set = match f.box_spline {
+                BoxSpline::Plate => {
+                    let spline = wingdiv_aero::spline::PlateSpline {
+                        label: "[flutter] box_spline = \"plate\" (upper spar-cap grids)".into(),
+                        grids: spar_cap_grids(&p),
+                        dz: 0.0,
+                    };
+                    wingdiv_aero::spline::SplineSet::single("plate", Box::new(spline), &l)
+                }
+                BoxSpline::Surface => {
+                    let spline = wingdiv_aero::spline::SurfaceSpline {
+                        // the outline reaches 0.25 c ahead of the front spar and 0.75 c behind
+                        // the rear one (c the box width): a reach of half the chord's boxes
+                        // covers it
+                        reach_chords: 0.5 * chord as f64 + 1.0,
+                        ..Default::default()
+                    };
+                    wingdiv_aero::spline::SplineSet::single("surface", Box::new(spline), &l)
+                }
             };
-            let set = wingdiv_aero::spline::SplineSet::single("surface", Box::new(spline), &l);
-            let r = set
-                .build(structure, &l)
+            // The plate spline is SPLINE1's, seen at the box centre as Nastran does (plunge and
+            // pitch there, the force point's plunge from them); the surface spline at the
+            // force and control points themselves.
+            let points = match f.box_spline {
+                BoxSpline::Plate => crate::sol144::BoxPoints::Centre,
+                BoxSpline::Surface => crate::sol144::BoxPoints::Exact,
+            };
+            let (r, _) = crate::sol144::build_splines(&set, structure, &l, points)
                 .map_err(|e| format!("flutter: spline of the flutter lattice: {e}"))?;
             Some((l, r))
         }
@@ -160,6 +192,7 @@ pub(crate) fn solve(
     let c_ref = ref_chord(f, lattice)?;
     let b = 0.5 * c_ref;
     let (h_fp, h_cp, alpha) = GafBuilder::modal_motion(rows, lattice, &basis.phi);
+    lap("spline");
     let builder = GafBuilder {
         lattice,
         theory: Theory::Lattice(model.as_ref()),
@@ -193,6 +226,7 @@ pub(crate) fn solve(
         };
         Box::new(GafTable::new(mach, pairs, interpolation).map_err(|e| format!("flutter: {e}"))?)
     };
+    lap("gaf");
     let mut sys = ModalSystem::diagonal(&basis.mass, &basis.omega);
     if f.damping > 0.0 {
         if f.method.is_k() {
@@ -221,6 +255,7 @@ pub(crate) fn solve(
         let x = wingdiv_aero::flutter::pk_crossings(&sys, aero.as_ref(), &br, b, &pk).map_err(err)?;
         (br, x)
     };
+    lap("pk");
     if f.method.is_k() {
         // K / KE: report only the crossings inside the study's velocity range
         let (lo, hi) = (

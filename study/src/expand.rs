@@ -90,6 +90,9 @@ pub struct CaseSpec {
     pub mach: f64,
     /// Model parameters set by the case.
     pub params: BTreeMap<String, f64>,
+    /// Whether the case solves flutter when the study asks for it (its group's `flutter`,
+    /// default true).
+    pub flutter: bool,
 }
 
 /// Label text of a number (integers without a decimal point).
@@ -119,7 +122,7 @@ impl CaseSpec {
             self.symmetry.name(),
             self.mach,
             self.params
-        )
+        ) + if self.flutter { "" } else { " flutter: false" }
     }
 
     fn make_label(&self, source: &str) -> String {
@@ -362,6 +365,7 @@ pub fn expand_group(g: &Spanned<CaseGroup>, source: &str, aero_names: &[&str]) -
                 .enumerate()
                 .map(|(j, (k, v))| (k.clone(), v[idx[8 + j]]))
                 .collect(),
+            flutter: g.flutter.as_ref().is_none_or(|f| *f.get_ref()),
         });
     }
     Ok(cases)

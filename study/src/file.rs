@@ -48,6 +48,8 @@
 //! symmetry = "none"                     # none, sym, anti
 //! mach = 0.0
 //! params = { t_spar_web_in = [0.05, 0.06] }  # sweeps over any [model.*] number
+//! flutter = true                        # with [output] flutter: false keeps the group's
+//!                                       # cases to divergence (empty flutter columns)
 //! ```
 
 use crate::values::{Located, located, names, numbers};
@@ -188,6 +190,9 @@ pub struct CaseGroup {
     pub symmetry: Option<Spanned<Value>>,
     /// Mach numbers.
     pub mach: Option<Spanned<Value>>,
+    /// Whether the group's cases solve flutter when the study asks for it (`[output] flutter =
+    /// true`; default true): `flutter = false` keeps a group to divergence.
+    pub flutter: Option<Spanned<bool>>,
     /// Sweeps over model parameters by name.
     #[serde(default)]
     pub params: BTreeMap<String, Spanned<Value>>,

@@ -18,9 +18,20 @@
 //! damping = 0.0                # structural damping g of every mode (default 0)
 //! eps = 1e-3                   # PK convergence on k (FLUTTER EPS)
 //! boxes = [2, 8]               # the flutter lattice: strips per bay, boxes across the chord,
-//!                              # on the thesis lattice's outline, with the surface spline
-//!                              # (default: the case's own lattice and spline)
+//!                              # on the thesis lattice's outline (default: the case's own
+//!                              # lattice and spline)
+//! box_spline = "plate"         # the flutter lattice's spline (with boxes): plate (default),
+//!                              # surface
 //! ```
+//! `box_spline`: **plate** is Nastran's SPLINE1 (the infinite plate spline) through the upper
+//! spar-cap grids of every span row, as a practitioner splines a box wing to its hard points;
+//! NASTRAN-95 runs the same (tests/data/flutter/thesis_n95.json). **surface** projects each box
+//! point onto the skin elements' shape functions: exact for the skins' own deformation, so on
+//! a refined wing it also carries the local bending of thin skin panels into the lattice, and
+//! boxes ahead of the front spar and behind the rear one extrapolate one small element's shape
+//! functions (on the thesis wing refined 4 x 4 per bay it put the divergence of the 8-mode basis
+//! at 214 ft/s where the whole structure's static root is 448 ft/s).
+//!
 //! The thesis lattice (one strip per bay, two boxes across the chord) is far too coarse for
 //! unsteady flow: a box should be shorter than about 0.08 V / f (Nastran's guideline), so a
 //! study of the thesis wing's flutter gives `boxes`.
@@ -64,6 +75,17 @@ pub struct FlutterTable {
     pub eps: Option<Spanned<f64>>,
     /// The flutter lattice: strips per bay, boxes across the chord.
     pub boxes: Option<Spanned<Vec<i64>>>,
+    /// The flutter lattice's spline: `plate` or `surface`.
+    pub box_spline: Option<Spanned<String>>,
+}
+
+/// The spline of the refined flutter lattice (`[flutter] box_spline`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoxSpline {
+    /// The infinite plate spline (SPLINE1) through the upper spar-cap grids of every span row.
+    Plate,
+    /// The surface spline: each box point on the skin elements' shape functions.
+    Surface,
 }
 
 /// The reduced frequencies of the `Q_hh` table when the study gives none: k = 0 (the steady
@@ -100,9 +122,11 @@ pub struct StudyFlutter {
     pub eps: f64,
     /// Model velocity units per study speed unit.
     pub velocity_per_speed: f64,
-    /// The flutter lattice (strips per bay, chordwise boxes) on the thesis outline with the
-    /// surface spline; `None`: the case's lattice and spline.
+    /// The flutter lattice (strips per bay, chordwise boxes) on the thesis outline; `None`:
+    /// the case's lattice and spline.
     pub boxes: Option<(u32, u32)>,
+    /// The flutter lattice's spline (with `boxes`).
+    pub box_spline: BoxSpline,
 }
 
 impl StudyFlutter {
@@ -329,8 +353,35 @@ impl StudyFlutter {
                 }
             },
         };
+        let box_spline = match &t.box_spline {
+            None => BoxSpline::Plate,
+            Some(b) => {
+                let kind = match b.get_ref().as_str() {
+                    "plate" => BoxSpline::Plate,
+                    "surface" => BoxSpline::Surface,
+                    o => {
+                        problems.push(located(
+                            b.span().start,
+                            ErrorClass::Range,
+                            format!("[flutter] box_spline = \"{o}\": expected plate or surface"),
+                        ));
+                        BoxSpline::Plate
+                    }
+                };
+                if t.boxes.is_none() {
+                    problems.push(located(
+                        b.span().start,
+                        ErrorClass::Missing,
+                        "[flutter] box_spline is the spline of the refined flutter lattice: give boxes = [strips per \
+                         bay, boxes across the chord] (without boxes the case's own lattice and spline apply)",
+                    ));
+                }
+                kind
+            }
+        };
         (problems.len() == n0).then_some(StudyFlutter {
             boxes,
+            box_spline,
             aero,
             mach,
             density,

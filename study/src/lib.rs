@@ -328,6 +328,17 @@ impl Study {
             ));
         }
         for g in &f.cases {
+            if let Some(fl) = &g.get_ref().flutter
+                && *fl.get_ref()
+                && flutter.is_none()
+            {
+                problems.push(values::located(
+                    fl.span().start,
+                    ErrorClass::Missing,
+                    "flutter = true in a [[cases]] group, but the study solves no flutter: add flutter = true to \
+                     [output] and a [flutter] table",
+                ));
+            }
             match expand::expand_group(g, kind, &known) {
                 Ok(c) => cases.extend(c),
                 Err(e) => problems.extend(e),

@@ -65,9 +65,16 @@ pub(crate) struct Chart {
     pub title: String,
     pub subtitle: String,
     pub panels: Vec<Panel>,
+    /// What the markers at the top edge stand for (default "no divergence").
+    pub top_label: Option<String>,
 }
 
 impl Chart {
+    /// The top-edge markers' label.
+    fn top_label(&self) -> &str {
+        self.top_label.as_deref().unwrap_or("no divergence")
+    }
+
     /// Pixel size: 760 px per panel plus the legend.
     pub(crate) fn size(&self) -> (u32, u32) {
         (760 * self.panels.len().max(1) as u32 + LEGEND_W, 600)
@@ -151,12 +158,12 @@ pub(crate) fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, chart: &Ch
     let (plots, legend) = body.split_horizontally(w - LEGEND_W);
     let areas = plots.split_evenly((1, chart.panels.len().max(1)));
     for (panel, area) in chart.panels.iter().zip(&areas) {
-        draw_panel(area, panel)?;
+        draw_panel(area, panel, chart.top_label())?;
     }
     draw_legend(&legend, chart).map_err(e)
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) -> Result<(), String> {
+fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel, top: &str) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let pts = panel.series.iter().flat_map(|s| s.points.iter());
     let xs: Vec<f64> = pts.clone().map(Pt::x).collect();
@@ -220,7 +227,7 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panel: &Panel) 
             .color(&GREY)
             .pos(Pos::new(HPos::Left, VPos::Bottom));
         cc.draw_series(std::iter::once(Text::new(
-            "no divergence",
+            top.to_string(),
             (x0 + 0.1 * pad, nd_y + 0.015 * span),
             style,
         )))
@@ -280,7 +287,7 @@ fn draw_legend<DB: DrawingBackend>(
     if has_nd {
         y += 10;
         no_divergence_marker(area, (28, y), GREY).map_err(|_| DrawingAreaErrorKind::LayoutError)?;
-        area.draw(&Text::new("no divergence", (58, y), text.clone()))?;
+        area.draw(&Text::new(chart.top_label().to_string(), (58, y), text.clone()))?;
         let small = TextStyle::from((FONT, 13).into_font())
             .color(&GREY)
             .pos(Pos::new(HPos::Left, VPos::Center));

@@ -133,9 +133,19 @@ fn flutter_figures(ok: &[&CaseResult]) -> Vec<Chart> {
     flutter_groups(ok)
         .into_iter()
         .map(|(slug, text, sweep, at)| {
+            // The speed axis ends near the flutter analysis' top velocity: a divergence speed
+            // above it (often ten times the flutter speed) is drawn at the top edge, so that
+            // the flutter curve keeps its scale; report.md's table gives every number.
+            let top = velocity_top_fts(&at);
             let divergence = Series {
                 label: "divergence U_D".into(),
-                points: at.iter().filter_map(|r| speed_point(r.fiber_deg?, r)).collect(),
+                points: at
+                    .iter()
+                    .filter_map(|r| match (speed_point(r.fiber_deg?, r)?, top) {
+                        (Pt::Value(x, u), Some(t)) if u > t => Some(Pt::NoDivergence(x)),
+                        (p, _) => Some(p),
+                    })
+                    .collect(),
             };
             let flutter = Series {
                 label: "flutter U_F".into(),
@@ -166,9 +176,30 @@ fn flutter_figures(ok: &[&CaseResult]) -> Vec<Chart> {
                     y_from_zero: true,
                     reference: None,
                 }],
+                top_label: Some(match top {
+                    Some(t) => format!("no divergence up to {t:.0} ft/s"),
+                    None => "no divergence".into(),
+                }),
             }
         })
         .collect()
+}
+
+/// The top velocity of the cases' flutter analyses in ft/s (their branches' speeds are in
+/// the study's speed unit; a case with a speed in both units gives the factor).
+pub(crate) fn velocity_top_fts(at: &[&CaseResult]) -> Option<f64> {
+    let per_unit = at
+        .iter()
+        .find_map(|r| match (r.flutter_speed_fts, r.flutter_speed, r.speed_fts, r.speed) {
+            (Some(a), Some(b), _, _) | (_, _, Some(a), Some(b)) if b > 0.0 => Some(a / b),
+            _ => None,
+        })?;
+    let top = at
+        .iter()
+        .filter_map(|r| r.flutter.as_ref())
+        .flat_map(|f| f.branches.iter().flat_map(|b| b.speed.iter().copied()))
+        .fold(f64::NAN, f64::max);
+    top.is_finite().then_some(top * per_unit)
 }
 
 /// A speed point (sweep on x), or a no-divergence marker.
@@ -225,6 +256,7 @@ fn fig4(ok: &[&CaseResult]) -> Option<Chart> {
             y_from_zero: true,
             reference: None,
         }],
+        top_label: None,
     })
 }
 
@@ -290,6 +322,7 @@ fn ratio_figures(ok: &[&CaseResult]) -> Vec<Chart> {
                     y_from_zero: false,
                     reference: Some(1.0),
                 }],
+                top_label: None,
             });
         }
     }
@@ -355,6 +388,7 @@ fn fig13(ok: &[&CaseResult]) -> Option<Chart> {
             y_from_zero: true,
             reference: None,
         }],
+        top_label: None,
     })
 }
 
@@ -440,5 +474,6 @@ fn aero_theories(ok: &[&CaseResult]) -> Option<Chart> {
                 reference: Some(1.0),
             },
         ],
+        top_label: None,
     })
 }

@@ -63,7 +63,7 @@ pub fn report_markdown(
     let _ = writeln!(md, "- every case: `results.csv`, `results.json`\n");
 
     summary_table(&mut md, results);
-    flutter_section(&mut md, info, results);
+    flutter_section(&mut md, results);
     claims_section(&mut md, claims);
 
     if !failed.is_empty() {
@@ -199,7 +199,7 @@ fn summary_table(md: &mut String, results: &[&CaseResult]) {
 
 /// With flutter: the mass model, and per layup and sweep the fiber angle that maximises the
 /// lower of U_D and U_F.
-fn flutter_section(md: &mut String, info: &StudyInfo, results: &[&CaseResult]) {
+fn flutter_section(md: &mut String, results: &[&CaseResult]) {
     let ok: Vec<&CaseResult> = results.iter().copied().filter(|r| r.error.is_none()).collect();
     let Some(f) = ok.iter().find_map(|r| r.flutter.as_ref()) else {
         return;
@@ -232,8 +232,8 @@ fn flutter_section(md: &mut String, info: &StudyInfo, results: &[&CaseResult]) {
     let _ = writeln!(
         md,
         "Per layup and sweep (baseline configuration): the fiber angle that maximises the lower of U_D and U_F, \
-         with U_D and U_F there; a wing that neither diverges nor flutters in range counts as the velocity range's \
-         top.\n"
+         with U_D and U_F there. The flutter analysis covers its velocity range only, so a wing without a \
+         flutter crossing counts as fluttering at the range's top (\"> top\" where it does not diverge below it either).\n"
     );
     let _ = writeln!(
         md,
@@ -241,14 +241,12 @@ fn flutter_section(md: &mut String, info: &StudyInfo, results: &[&CaseResult]) {
     );
     let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
     for (_, text, sweep, at) in groups {
-        let top = at
-            .iter()
-            .filter_map(|r| r.flutter.as_ref())
-            .flat_map(|f| f.branches.iter().flat_map(|b| b.speed.iter().copied()))
-            .fold(f64::NAN, f64::max);
+        // The flutter analysis covers its velocity range only: above its top a wing without
+        // a crossing may still flutter, so the lower speed is at most the top there.
+        let top = crate::plots::velocity_top_fts(&at).unwrap_or(f64::INFINITY);
         let lower = |r: &CaseResult| -> f64 {
             let d = r.speed_fts.unwrap_or(f64::INFINITY);
-            let u = r.flutter_speed_fts.unwrap_or(f64::INFINITY);
+            let u = r.flutter_speed_fts.unwrap_or(top);
             d.min(u)
         };
         let best = at.iter().copied().max_by(|a, b| {
@@ -260,7 +258,8 @@ fn flutter_section(md: &mut String, info: &StudyInfo, results: &[&CaseResult]) {
             continue;
         };
         let m = lower(r);
-        let limited = match (r.speed_fts, r.flutter_speed_fts) {
+        let diverges_in_range = r.speed_fts.filter(|d| *d <= top);
+        let limited = match (diverges_in_range, r.flutter_speed_fts) {
             (Some(d), Some(u)) if d <= u => "divergence",
             (Some(_), Some(_)) => "flutter",
             (Some(_), None) => "divergence",
@@ -273,10 +272,10 @@ fn flutter_section(md: &mut String, info: &StudyInfo, results: &[&CaseResult]) {
             "| {text} | {} | {} | {} | {} | {} | {} | {limited} |",
             fmt(sweep, 0),
             r.fiber_deg.map_or("-".into(), |t| fmt(t, 0)),
-            if m.is_finite() {
+            if limited == "neither in range" && top.is_finite() {
+                format!("> {}", fmt(top, 0))
+            } else if m.is_finite() {
                 fmt(m, 1)
-            } else if top.is_finite() {
-                format!("> {} {}", fmt(top, 0), info.speed_unit)
             } else {
                 "-".into()
             },

@@ -19,6 +19,7 @@
 //! exponents) and regenerates `BENCHMARKS.md` ([`report::markdown`]).
 
 pub mod dlm;
+pub mod flutter;
 pub mod report;
 pub mod rows;
 
@@ -42,7 +43,7 @@ const RHO_SLUG_FT3: f64 = 0.002377;
 /// The forward sweep of every benchmark wing (deg).
 pub const SWEEP_DEG: f64 = 30.0;
 
-fn usage(m: String) -> JobError {
+pub(crate) fn usage(m: String) -> JobError {
     JobError::Usage(m)
 }
 
@@ -62,7 +63,7 @@ pub fn est_dofs(level: u32) -> usize {
 }
 
 /// Peak resident memory (VmHWM, MiB) of this process.
-fn peak_mib() -> f64 {
+pub(crate) fn peak_mib() -> f64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
         .and_then(|s| {
@@ -74,16 +75,16 @@ fn peak_mib() -> f64 {
 }
 
 /// Reset the peak to the current resident size (Linux >= 4.0; ignored elsewhere).
-fn reset_peak() {
+pub(crate) fn reset_peak() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 
 /// Stage measurements of one size.
 #[derive(Default)]
-struct Stages(Vec<(String, StageTime)>);
+pub(crate) struct Stages(pub(crate) Vec<(String, StageTime)>);
 
 impl Stages {
-    fn time<T>(&mut self, name: &str, f: impl FnOnce() -> Result<T, JobError>) -> Result<T, JobError> {
+    pub(crate) fn time<T>(&mut self, name: &str, f: impl FnOnce() -> Result<T, JobError>) -> Result<T, JobError> {
         reset_peak();
         let t = Instant::now();
         let v = f()?;
@@ -102,7 +103,7 @@ impl Stages {
     }
 }
 
-fn threads() -> usize {
+pub(crate) fn threads() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
@@ -504,6 +505,12 @@ pub fn run_ladder(
     }
     let convergence = convergence(if o.quick { &[1, 2, 4] } else { &[1, 2, 4, 8, 16, 24] }, log)?;
     let dlm_rows = dlm::run(dlm::sizes(o.quick), if o.quick { 1 } else { 3 }, log)?;
+    let flutter_row = if o.quick || est_dofs(flutter::FlutterSize::TARGET.level) > o.max_dofs {
+        flutter::run(&flutter::FlutterSize::QUICK)?
+    } else {
+        flutter::run(&flutter::FlutterSize::TARGET)?
+    };
+    log(&flutter::line(&flutter_row));
     let mut fits = fits(&structure, &lattice);
     fits.extend(dlm_fits(&dlm_rows));
     Ok(BenchReport {
@@ -520,6 +527,7 @@ pub fn run_ladder(
         comparisons,
         dlm: dlm_rows,
         dlm_yardsticks: None,
+        flutter: Some(flutter_row),
         elapsed_s: started.elapsed().as_secs_f64(),
     })
 }
@@ -553,26 +561,7 @@ pub fn dlm_fits(rows: &[rows::DlmRow]) -> BTreeMap<String, f64> {
 /// there is none), keeping the other ladders as they were measured.
 pub fn run_dlm_only(dir: &Path, quick: bool, log: &mut dyn FnMut(&str)) -> Result<BenchReport, JobError> {
     let started = Instant::now();
-    let mut v = if dir.join("bench.json").exists() {
-        read_report(dir)?
-    } else {
-        BenchReport {
-            machine: Machine {
-                threads: threads(),
-                os: std::env::consts::OS.into(),
-            },
-            quick,
-            structure: Vec::new(),
-            lattice: Vec::new(),
-            end_to_end: Vec::new(),
-            fits: BTreeMap::new(),
-            convergence: Vec::new(),
-            comparisons: read_comparisons(dir),
-            dlm: Vec::new(),
-            dlm_yardsticks: None,
-            elapsed_s: 0.0,
-        }
-    };
+    let mut v = existing_or_empty(dir, quick)?;
     v.dlm = dlm::run(dlm::sizes(quick), if quick { 1 } else { 3 }, log)?;
     v.fits.retain(|k, _| !k.starts_with("doublet lattice/"));
     v.fits.extend(dlm_fits(&v.dlm));
@@ -582,6 +571,44 @@ pub fn run_dlm_only(dir: &Path, quick: bool, log: &mut dyn FnMut(&str)) -> Resul
         started.elapsed().as_secs_f64()
     ));
     Ok(v)
+}
+
+/// Run the flutter end-to-end case alone (`wingdiv bench --only flutter`) and merge it into
+/// `dir`/bench.json's report (or a new one): the size, or [`flutter::FlutterSize::QUICK`].
+pub fn run_flutter_only(dir: &Path, quick: bool, log: &mut dyn FnMut(&str)) -> Result<BenchReport, JobError> {
+    let mut v = existing_or_empty(dir, quick)?;
+    let row = flutter::run(if quick {
+        &flutter::FlutterSize::QUICK
+    } else {
+        &flutter::FlutterSize::TARGET
+    })?;
+    log(&flutter::line(&row));
+    v.flutter = Some(row);
+    Ok(v)
+}
+
+/// The report in `dir`/bench.json, or an empty one.
+fn existing_or_empty(dir: &Path, quick: bool) -> Result<BenchReport, JobError> {
+    if dir.join("bench.json").exists() {
+        return read_report(dir);
+    }
+    Ok(BenchReport {
+        machine: Machine {
+            threads: threads(),
+            os: std::env::consts::OS.into(),
+        },
+        quick,
+        structure: Vec::new(),
+        lattice: Vec::new(),
+        end_to_end: Vec::new(),
+        fits: BTreeMap::new(),
+        convergence: Vec::new(),
+        comparisons: read_comparisons(dir),
+        dlm: Vec::new(),
+        dlm_yardsticks: None,
+        flutter: None,
+        elapsed_s: 0.0,
+    })
 }
 
 /// One line on a measured size.

@@ -2,7 +2,10 @@
 //! `BENCHMARKS.md.in` (what each table measures), every table and every conclusion is
 //! computed here from a [`BenchReport`].
 
-use super::rows::{BenchReport, Comparisons, ConvergenceCase, DeckEndToEnd, DlmRow, DlmYardsticks, SizeRow};
+use super::rows::{
+    BenchReport, Comparisons, ConvergenceCase, DeckEndToEnd, DlmRow, DlmYardsticks, FlutterRow, FlutterYardsticks,
+    SizeRow,
+};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -566,10 +569,96 @@ pub fn markdown(v: &BenchReport, out: &Path, deck_e2e: Option<&DeckEndToEnd>) ->
         ),
         ("convergence", convergence_text(&v.convergence)),
         ("dlm", dlm_text(&v.dlm, v.dlm_yardsticks.as_ref(), &v.fits)),
+        (
+            "flutter",
+            flutter_text(v.flutter.as_ref(), super::flutter::read_yardsticks(out).as_ref()),
+        ),
         ("comparisons", comparison_text(&v.comparisons)),
         ("conclusions", conclusions(v)),
     ]);
     fill(TEMPLATE, &sections)
+}
+
+/// The flutter end-to-end section: the stages, the verdict on the target (30 s), and the
+/// yardstick decks (NASTRAN-95 against `wingdiv flutter`) when `flutter_yardstick.json` is
+/// beside bench.json.
+pub(crate) fn flutter_text(v: Option<&FlutterRow>, yard: Option<&FlutterYardsticks>) -> String {
+    let Some(r) = v else {
+        return "Not run in this report (`wingdiv bench --only flutter` adds it).\n".into();
+    };
+    let stages = ["input", "structure", "modes", "spline", "gaf", "pk"];
+    let mut md = format!(
+        "r = {} ({} DOFs, {} free), {} boxes, {} modes, {} reduced frequencies, {} velocities, {} threads.\n\n| {} | total |\n|{}---: |\n|",
+        r.level,
+        r.dofs,
+        r.free_dofs,
+        r.boxes,
+        r.modes,
+        r.k_values,
+        r.velocities,
+        r.threads,
+        stages.join(" | "),
+        " ---: |".repeat(stages.len()),
+    );
+    for n in stages {
+        md += &r.stages.get(n).map_or(" - |".to_string(), |t| format!(" {:.2} |", t.s));
+    }
+    md += &format!(" {:.2} |\n|", r.total_s);
+    for n in stages {
+        md += &r
+            .stages
+            .get(n)
+            .map_or(" - |".to_string(), |t| format!(" {:.0} MiB |", t.peak_mib));
+    }
+    md += &format!(" {:.0} MiB |\n", r.peak_mib);
+    let hz: Vec<String> = r.natural_hz.iter().take(6).map(|f| format!("{f:.2}")).collect();
+    md += &format!(
+        "\nNatural frequencies (Hz, lowest 6): {}. U_F = {} ft/s at {} Hz; the basis' divergence U_D = {} ft/s.\n",
+        hz.join(", "),
+        r.flutter_speed_fts
+            .map_or("none in range".into(), |u| format!("{u:.1}")),
+        r.flutter_hz.map_or("-".into(), |f| format!("{f:.2}")),
+        r.divergence_speed_fts
+            .map_or("none in range".into(), |u| format!("{u:.1}")),
+    );
+    let size_ok = r.dofs >= 100_000 && r.boxes >= 2_000 && r.modes >= 20 && r.k_values >= 8 && r.velocities >= 50;
+    md += &if !size_ok {
+        "\n- A smaller case than the target's (`--quick`): no verdict.\n".to_string()
+    } else if r.total_s < 30.0 {
+        format!("\n- Input to flutter speed in {:.1} s: target (30 s) met.\n", r.total_s)
+    } else {
+        format!(
+            "\n- Input to flutter speed in {:.1} s: target (30 s) missed by {:.1}x.\n",
+            r.total_s,
+            r.total_s / 30.0
+        )
+    };
+    match yard {
+        None => md += "\nNo flutter yardstick beside bench.json (`tools/bench/flutter_yardstick.py` writes it).\n",
+        Some(y) => {
+            md += "\nYardstick: the same SOL 145 deck through NASTRAN-95 and `wingdiv flutter --json` (release), \
+                   median wall time of whole runs on this machine (`tools/bench/flutter_yardstick.py`, \
+                   `flutter_yardstick.json`).\n\n| deck | DOFs | boxes | modes | NASTRAN-95 (s) | wingdiv (s) | \
+                   NASTRAN-95 / wingdiv | U_F NASTRAN-95 | U_F wingdiv |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | \
+                   ---: | ---: |\n";
+            let u = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.1}"));
+            for y in &y.rows {
+                md += &format!(
+                    "| {} | {} | {} | {} | {:.2} | {:.2} | {:.1} | {} | {} |\n",
+                    y.deck,
+                    y.dofs,
+                    y.boxes,
+                    y.modes,
+                    y.nastran95_s,
+                    y.wingdiv_s,
+                    y.nastran95_s / y.wingdiv_s.max(1e-9),
+                    u(y.nastran95_flutter),
+                    u(y.wingdiv_flutter)
+                );
+            }
+        }
+    }
+    md
 }
 
 /// `template` with every `{{name}}` replaced by `sections[name]` (an unknown name is left as
@@ -616,6 +705,7 @@ mod tests {
             comparisons: Comparisons::default(),
             dlm: Vec::new(),
             dlm_yardsticks: None,
+            flutter: None,
             elapsed_s: 0.0,
         };
         let md = markdown(&v, Path::new("tools/bench"), None);

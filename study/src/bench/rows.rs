@@ -319,6 +319,43 @@ pub struct DlmYardsticks {
     pub other: BTreeMap<String, serde_json::Value>,
 }
 
+/// One deck of the flutter yardstick (`tools/bench/flutter_yardstick.py`): the same SOL 145
+/// deck through NASTRAN-95 and `wingdiv flutter`, both timed on this machine.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlutterYardstickRow {
+    /// The deck (file stem).
+    pub deck: String,
+    /// DOFs of the deck (6 per grid).
+    pub dofs: usize,
+    /// Doublet-lattice boxes.
+    pub boxes: usize,
+    /// Modes of the flutter basis.
+    pub modes: usize,
+    /// NASTRAN-95's whole run, median (s).
+    pub nastran95_s: f64,
+    /// `wingdiv flutter DECK --json`, median (s).
+    pub wingdiv_s: f64,
+    /// Their flutter speeds (deck units), where both found one.
+    #[serde(default)]
+    pub nastran95_flutter: Option<f64>,
+    /// wingdiv's.
+    #[serde(default)]
+    pub wingdiv_flutter: Option<f64>,
+    /// Fields this report does not read, kept.
+    #[serde(flatten)]
+    pub other: BTreeMap<String, serde_json::Value>,
+}
+
+/// The flutter yardsticks (`flutter_yardstick.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlutterYardsticks {
+    /// One row per deck.
+    pub rows: Vec<FlutterYardstickRow>,
+    /// Fields this report does not read (versions, load), kept.
+    #[serde(flatten)]
+    pub other: BTreeMap<String, serde_json::Value>,
+}
+
 /// Everything `bench.json` holds.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BenchReport {
@@ -345,6 +382,45 @@ pub struct BenchReport {
     /// Its yardsticks (PanelAero, NASTRAN-95), read beside `bench.json`.
     #[serde(default)]
     pub dlm_yardsticks: Option<DlmYardsticks>,
+    /// The flutter end-to-end case (`bench::flutter`; absent in reports from before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flutter: Option<FlutterRow>,
     /// Wall time of the whole bench (s).
     pub elapsed_s: f64,
+}
+
+/// The flutter end-to-end case (`bench::flutter`): input to flutter speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlutterRow {
+    /// Refinement r of the wing box.
+    pub level: u32,
+    /// DOFs (6 per grid).
+    pub dofs: usize,
+    /// Solver DOFs.
+    pub free_dofs: usize,
+    /// Doublet-lattice boxes.
+    pub boxes: usize,
+    /// Natural modes in the basis.
+    pub modes: usize,
+    /// Reduced frequencies of the Q_hh table.
+    pub k_values: usize,
+    /// Velocities of the PK sweep.
+    pub velocities: usize,
+    /// Threads available.
+    pub threads: usize,
+    /// Stage times: input, structure (generation, assembly, factorisation), modes, spline,
+    /// gaf (Q_hh at every k), pk (the sweep, crossings root-found).
+    pub stages: BTreeMap<String, StageTime>,
+    /// Everything from the study text to the flutter speed (s).
+    pub total_s: f64,
+    /// Lowest flutter crossing (ft/s), `None` if none in range.
+    pub flutter_speed_fts: Option<f64>,
+    /// Its frequency (Hz).
+    pub flutter_hz: Option<f64>,
+    /// The basis' divergence crossing (ft/s), if any.
+    pub divergence_speed_fts: Option<f64>,
+    /// The natural frequencies of the basis (Hz).
+    pub natural_hz: Vec<f64>,
+    /// Peak resident memory over the stages (MiB).
+    pub peak_mib: f64,
 }

@@ -5,13 +5,23 @@
 //! Study: the thesis wing (generator, mass model: aluminum 0.100 lb/in³, graphite/epoxy
 //! 0.057 lb/in³), CQUAD2 skins, thesis lattice and indirect spline for the divergence root;
 //! flutter by the doublet lattice (quartic kernel) on the thesis outline refined to 2 strips per
-//! bay and 8 chordwise boxes with the surface spline, PK at sea level, M 0.
+//! bay and 8 chordwise boxes with the plate spline through the upper spar-cap grids, PK at sea
+//! level, M 0.
 //!
 //! Checked:
+//! - **against NASTRAN-95** (`tests/data/flutter/thesis_n95.json`, made by
+//!   `tools/reference/flutter/thesis_n95.py`: the study's own exported structure with CAERO1
+//!   boxes on the same outline and SPLINE1 through the same 14 grids, APP AERO SOL 10, PK, FEER):
+//!   aluminum Λ = 0 and 30, case 1 Λ = 15 at θ = 0 and 20, with the doublet lattice's parabolic
+//!   kernel and IMETH S over the deck's k list, as NASTRAN-95 runs. Natural frequencies to
+//!   1e-5 (measured 6e-6: the exported RHO has 5 digits); U_F to the issue's 0.5 % (measured
+//!   1.3e-3 at most: NASTRAN-95's crossings are linear interpolations between rows 50 ft/s
+//!   apart, wingdiv's root-found), f_F to 1 % (measured 9e-4), U_D to 0.5 % (measured 1.5e-3);
+//!   the case NASTRAN-95 finds no flutter for in range (case 1, θ = 0) has none here either;
 //! - **divergence cross-check** (the issue's "divergence speed within 0.5 % of the SOL 144
 //!   root"): the flutter basis' zero-frequency crossing of the forward-swept (30 deg)
 //!   aluminum and case-1 (θ = 0) wings against the static divergence root of the *whole*
-//!   structure (no modal truncation) with the same refined lattice, surface spline and the
+//!   structure (no modal truncation) with the same refined lattice, plate spline and the
 //!   doublet lattice's steady limit, computed here independently of the flutter code
 //!   (`AeroelasticSystem` dense roots). Measured 2.4e-4 (aluminum) and 2.9e-4 (case 1);
 //!   tolerance 1e-3, inside the issue's 0.5 %: the only difference is the modal truncation
@@ -28,9 +38,10 @@
 
 use super::mcap_recording::{same_files, scratch, validate};
 use wingdiv_aero::divergence::AeroelasticSystem;
-use wingdiv_aero::spline::{SplineSet, SurfaceSpline};
+use wingdiv_aero::spline::{PlateSpline, SplineSet};
 use wingdiv_core::error::ErrorClass;
 use wingdiv_core::results::Fanout;
+use wingdiv_study::sol144::{BoxPoints, build_splines};
 use wingdiv_study::{RunOptions, Study, case_system, run, thesis_lattice_with};
 use wingdiv_viz::mcap_sink::{self, McapObserver, mcap, schemas};
 use wingdiv_viz::{OutputObserver, Sinks, read_recording};
@@ -99,13 +110,19 @@ fn study_flutter_columns_recording_replay_and_divergence_cross_check() {
         };
         let (per_bay, chord) = f.boxes.expect("boxes");
         let lattice = thesis_lattice_with(p, r.sweep_deg, per_bay, chord).expect("lattice");
-        let spline = SurfaceSpline {
-            reach_chords: 0.5 * chord as f64 + 1.0,
-            ..Default::default()
+        // The plate spline through the upper spar-cap grids of every span row, seen at the
+        // box centres (Nastran's SPLINE1).
+        let grids: Vec<wingdiv_core::NodeId> = (0..p.n_rows())
+            .flat_map(|i| [0, 1].map(|j| wingdiv_core::NodeId(p.grid_id(i, j, true))))
+            .collect();
+        assert_eq!(grids.len(), 14);
+        let spline = PlateSpline {
+            label: "plate".into(),
+            grids,
+            dz: 0.0,
         };
-        let rows = SplineSet::single("surface", Box::new(spline), &lattice)
-            .build(&sys.structure, &lattice)
-            .expect("spline");
+        let set = SplineSet::single("plate", Box::new(spline), &lattice);
+        let (rows, _) = build_splines(&set, &sys.structure, &lattice, BoxPoints::Centre).expect("spline");
         let dl = wingdiv_aero::registry::build("doublet-lattice", &serde_json::Value::Null).expect("dlm");
         let q = dl
             .force_matrix(&lattice, &wingdiv_aero::Flow::mach(0.0))
@@ -208,4 +225,198 @@ fn flutter_table_errors_name_their_line() {
         e.to_string().contains("line 16") && e.to_string().contains("expected pk, pknl, k or ke"),
         "{e}"
     );
+    // The flutter lattice's spline: a known name, and only with boxes.
+    let e = parse(&STUDY.replace("boxes = [2, 8]", "boxes = [2, 8]\nbox_spline = \"ips\""));
+    assert!(e.to_string().contains("expected plate or surface"), "{e}");
+    let e = parse(&STUDY.replace("boxes = [2, 8]", "box_spline = \"surface\""));
+    assert_eq!(e.class(), ErrorClass::Missing, "{e}");
+    assert!(e.to_string().contains("give boxes"), "{e}");
+    // A group asking for flutter in a study that solves none.
+    let no_study_flutter = no_table.replace("flutter = true\n", "") + "flutter = true\n";
+    let e = parse(&no_study_flutter);
+    assert_eq!(e.class(), ErrorClass::Missing, "{e}");
+    assert!(
+        e.to_string().contains("line 14") && e.to_string().contains("the study solves no flutter"),
+        "{e}"
+    );
+}
+
+/// The built-in thesis study solves flutter for its first group (cases 1 and 2, CQUAD2, each
+/// image) and no other; its report names the best fiber angle per layup and sweep and draws
+/// `flutter_case<n>_L<sweep>` for both layups at the thesis' five sweeps. Run on the no-image
+/// cases at three fiber angles (the whole study is the main job; its divergence numbers are
+/// pinned in validation/study_thesis.rs without flutter, which does not change them).
+#[test]
+fn built_in_study_solves_flutter_for_cases_1_and_2() {
+    let full = wingdiv_study::thesis().unwrap_or_else(|e| panic!("{e}"));
+    let f = full.flutter.as_ref().expect("the built-in study solves flutter");
+    assert_eq!(
+        (f.method, f.modes, f.boxes),
+        (wingdiv_core::aerodata::FlutterMethod::Pk, 8, Some((2, 8))),
+        "{f:?}"
+    );
+    let with: Vec<_> = full.cases.iter().filter(|c| c.flutter).collect();
+    assert_eq!(
+        with.len(),
+        330,
+        "cases 1 and 2, CQUAD2, three images, 5 sweeps, 11 angles"
+    );
+    assert!(with.iter().all(|c| c.layup != wingdiv_study::Layup::Aluminum
+        && c.skin_element == Some(wingdiv_core::results::SkinElement::Cquad2)));
+    let dir = scratch("flutter-built-in");
+    let mut s = full.clone();
+    s.cases.retain(|c| {
+        c.flutter
+            && c.symmetry == wingdiv_core::results::Symmetry::None
+            && matches!(c.fiber_deg, Some(t) if t % 25.0 == 0.0)
+    });
+    for (i, c) in s.cases.iter_mut().enumerate() {
+        c.index = i;
+    }
+    s.info.n_cases = s.cases.len();
+    s.info.output_dir = dir.display().to_string();
+    s.info.sinks.retain(|k| k == "plots" || k == "report" || k == "tables");
+    s.natural_modes = 0;
+    assert_eq!(s.cases.len(), 30);
+    let outputs = OutputObserver::new(&dir, Sinks::all());
+    let written = outputs.outcome();
+    let mut sinks = Fanout::new().with(outputs);
+    let summary = run(&s, &RunOptions::default(), &mut sinks);
+    drop(sinks);
+    if let Some(Err(e)) = written.lock().expect("lock").take() {
+        panic!("outputs: {e}");
+    }
+    for r in &summary.results {
+        assert!(r.error.is_none(), "{}: {:?}", r.case, r.error);
+        let fl = r
+            .flutter
+            .as_ref()
+            .unwrap_or_else(|| panic!("{}: no flutter analysis", r.case));
+        assert_eq!(fl.natural_hz.len(), 8, "{}", r.case);
+    }
+    // Every untailored forward-swept case diverges or flutters inside 100..2500 ft/s.
+    assert!(
+        summary
+            .results
+            .iter()
+            .filter(|r| r.fiber_deg == Some(0.0))
+            .all(|r| r.speed_fts.is_some_and(|u| u < 2500.0) || r.flutter_speed_fts.is_some()),
+        "an untailored wing with neither instability in range"
+    );
+    let report = std::fs::read_to_string(dir.join("report.md")).expect("report");
+    let section = report
+        .split("## Divergence and flutter")
+        .nth(1)
+        .expect("the flutter section");
+    let section = section.split("\n## ").next().unwrap_or(section);
+    for layup in ["case 1", "case 2"] {
+        for sweep in [0, 15, 25, 35, 45] {
+            let row = format!("| {layup} | {sweep} | ");
+            assert!(section.contains(&row), "no row {row} in\n{section}");
+            let fig = dir.join(format!("flutter_{}_L{sweep}.png", layup.replace(' ', "")));
+            assert!(fig.is_file(), "{}", fig.display());
+        }
+    }
+    let csv = std::fs::read_to_string(dir.join("results.csv")).expect("csv");
+    assert!(
+        csv.lines()
+            .next()
+            .is_some_and(|h| h.contains(",flutter_speed,flutter_speed_fts,flutter_hz")),
+        "{csv}"
+    );
+}
+
+/// The study's flutter against NASTRAN-95 on the same wing (see the module documentation).
+#[test]
+fn study_flutter_matches_nastran95_on_the_thesis_wing() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/flutter/thesis_n95.json");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let reference: serde_json::Value = serde_json::from_str(&text).expect("json");
+    let k: Vec<String> = reference["k_list"]["deck"]
+        .as_array()
+        .expect("k list")
+        .iter()
+        .map(|v| format!("{:?}", v.as_f64().expect("k")))
+        .collect();
+    let study_text = format!(
+        r#"
+name = "thesis-n95"
+[model]
+source = "thesis"
+[flight]
+density = 0.002377
+units = "in-lbf-s"
+speed_unit = "ft/s"
+[output]
+sinks = ["tables"]
+flutter = true
+[flutter]
+velocities = {{ from = 100, to = 2500, step = 50 }}
+modes = 8
+boxes = [2, 8]
+interpolation = "spline"
+k = [{}]
+[aero_settings]
+thesis-lattice = {{ aligned_limit = true }}
+doublet-lattice = {{ kernel = "parabolic" }}
+[[cases]]
+combine = "zip"
+layup = ["aluminum", "aluminum", "case1", "case1"]
+skin_element = "cquad2"
+sweep_deg = [0, 30, 15, 15]
+fiber_deg = [0, 0, 0, 20]
+"#,
+        k.join(", ")
+    );
+    let study =
+        Study::parse(&study_text, "thesis-n95.toml", std::path::Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let summary = run(&study, &RunOptions::default(), &mut ());
+    let cases = reference["cases"].as_array().expect("cases");
+    assert_eq!(cases.len(), 4);
+    let num = |v: &serde_json::Value| v.as_f64();
+    for c in cases {
+        let label = c["study_case"].as_str().expect("label");
+        let r = summary
+            .results
+            .iter()
+            .find(|r| r.case == label)
+            .unwrap_or_else(|| panic!("no case {label}"));
+        assert!(r.error.is_none(), "{label}: {:?}", r.error);
+        let f = r.flutter.as_ref().expect("flutter");
+        let n95 = &c["n95"];
+        for (ours, theirs) in f.natural_hz.iter().zip(n95["natural_hz"].as_array().expect("hz")) {
+            let t = num(theirs).expect("hz");
+            assert!(
+                (ours / t - 1.0).abs() < 1e-5,
+                "{label}: natural frequency {ours} Hz vs {t}"
+            );
+        }
+        match (f.flutter.as_ref(), n95["flutter"].is_null()) {
+            (None, true) => eprintln!("{label}: no flutter in range, as NASTRAN-95"),
+            (Some(x), false) => {
+                let u = num(&n95["flutter"]["speed_fts"]).expect("U_F");
+                let hz = num(&n95["flutter"]["frequency_hz"]).expect("f_F");
+                let (du, df) = (x.speed_fts / u - 1.0, x.frequency_hz / hz - 1.0);
+                eprintln!(
+                    "{label}: U_F {:.2} vs {u:.2} ft/s ({du:+.2e}), f_F {:.3} vs {hz:.3} Hz ({df:+.2e})",
+                    x.speed_fts, x.frequency_hz
+                );
+                assert!(
+                    du.abs() < 5e-3 && df.abs() < 1e-2,
+                    "{label}: U_F {du:.2e}, f_F {df:.2e}"
+                );
+            }
+            (ours, _) => panic!("{label}: flutter {ours:?}, NASTRAN-95 {}", n95["flutter"]),
+        }
+        match (f.divergence.as_ref(), n95["divergence"].is_null()) {
+            (None, true) => {}
+            (Some(x), false) => {
+                let u = num(&n95["divergence"]["speed_fts"]).expect("U_D");
+                let du = x.speed_fts / u - 1.0;
+                eprintln!("{label}: U_D {:.2} vs {u:.2} ft/s ({du:+.2e})", x.speed_fts);
+                assert!(du.abs() < 5e-3, "{label}: U_D {du:.2e}");
+            }
+            (ours, _) => panic!("{label}: divergence {ours:?}, NASTRAN-95 {}", n95["divergence"]),
+        }
+    }
 }

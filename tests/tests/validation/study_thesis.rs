@@ -40,6 +40,9 @@ fn summary(threads: usize) -> StudySummary {
     // this test fast.
     s.info.sinks.retain(|k| k != "mcap" && k != "rerun");
     s.natural_modes = 0;
+    // Nor flutter (outputs/flutter_study.rs runs the built-in study's flutter): the mass it
+    // needs changes no stiffness, no divergence number.
+    s.flutter = None;
     run(
         &s,
         &RunOptions {

@@ -285,6 +285,56 @@ pub struct AeroelasticSystem {
 /// Sparse rows over g-set DOFs.
 pub type Rows = [Vec<(usize, f64)>];
 
+/// The adjoint of one real divergence root, for its sensitivities: with `M = A Q`,
+/// `A = S_alpha K^-1 S_d^T` (`G C D^T`), the root `q` (eigenvalue `lambda = 1/q` of `M`), its
+/// right eigenvector `x` and left eigenvector `y` (`M^T y = lambda y`),
+///
+/// ```text
+///   d lambda = y^T dM x / (y^T x),   dM = -S_alpha K^-1 dK K^-1 S_d^T Q
+///   dq/dp    = -q^2 d lambda/dp = q^2 (a^T dK/dp b) / (y^T x)
+///   a = K^-1 S_alpha^T y,   b = K^-1 S_d^T Q x                     (two solves on the factor)
+/// ```
+/// so the derivative of the root with respect to any structural parameter is one bilinear
+/// form of `dK/dp` (element by element, nothing assembled) per parameter.
+#[derive(Debug, Clone)]
+pub struct RootAdjoint {
+    /// The root (model pressure).
+    pub q: f64,
+    /// `K^-1 S_alpha^T y` (f-set).
+    pub a: Vec<f64>,
+    /// `K^-1 S_d^T Q x` (f-set).
+    pub b: Vec<f64>,
+    /// `y^T x`.
+    pub yx: f64,
+    /// `|M^T y - lambda y| / (|M| |y|)`: the left eigenvector's residual.
+    pub left_residual: f64,
+}
+
+impl RootAdjoint {
+    /// `dq/dp` from the bilinear form `a^T (dK/dp) b`.
+    pub fn dq(&self, form: f64) -> f64 {
+        self.q * self.q * form / self.yx
+    }
+}
+
+/// The root's multiplicity check: the nearest other root (real or complex, in `lambda = 1/q`)
+/// relative to `|lambda|`; below `tol` the root is repeated or coalescing and has no
+/// derivative.
+pub fn root_separation(roots: &Roots, q: f64) -> f64 {
+    let lam = 1.0 / q;
+    roots
+        .roots
+        .iter()
+        .filter(|r| r.q != q || r.imag != 0.0)
+        .map(|r| {
+            // lambda of the complex root q + i qi: 1 / (q + i qi)
+            let d = r.q * r.q + r.imag * r.imag;
+            let (lr, li) = (r.q / d, -r.imag / d);
+            ((lr - lam).powi(2) + li * li).sqrt() / lam.abs()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 impl AeroelasticSystem {
     /// Join a structure (constraints applied, stiffness factored), the spline rows (`d`:
     /// normal displacement of each box's force point, `alpha`: its angle of attack, both over
@@ -330,6 +380,75 @@ impl AeroelasticSystem {
         Ok(AeroelasticSystem {
             angles_per_force: std::sync::Arc::new(a),
             q_matrix,
+        })
+    }
+
+    /// The adjoint of the real root `q` with right eigenvector `x` (see [`RootAdjoint`]); `d`
+    /// and `alpha` the spline rows this system was built from (over `structure`'s g-set).
+    pub fn root_adjoint(
+        &self,
+        structure: &Structure,
+        d: &Rows,
+        alpha: &Rows,
+        q: f64,
+        x: &[f64],
+    ) -> Result<RootAdjoint, AeroError> {
+        let m = self.matrix();
+        let n = m.nrows();
+        if x.len() != n || !(q.is_finite() && q != 0.0) {
+            return Err(AeroError::Unsupported(format!(
+                "root adjoint: a root q = {q} with a mode of {} entries for {n} boxes",
+                x.len()
+            )));
+        }
+        let lam = 1.0 / q;
+        // The left eigenvector by inverse iteration on M^T - sigma I, sigma next to lambda.
+        let sigma = lam * (1.0 + 1e-10);
+        let shifted = m.transpose() - DMatrix::identity(n, n) * sigma;
+        let lu = shifted.lu();
+        let mut y = DVector::from_element(n, 1.0 / (n as f64).sqrt());
+        for _ in 0..4 {
+            let next = lu
+                .solve(&y)
+                .ok_or_else(|| AeroError::Unsupported("root adjoint: M^T - lambda I is singular".into()))?;
+            let norm = next.norm();
+            if !(norm.is_finite() && norm > 0.0) {
+                return Err(AeroError::Unsupported(
+                    "root adjoint: the left eigenvector did not converge".into(),
+                ));
+            }
+            y = next / norm;
+        }
+        let left_residual = (m.transpose() * &y - &y * lam).norm() / (m.norm() * y.norm()).max(f64::MIN_POSITIVE);
+        let xv = DVector::from_column_slice(x);
+        let yx = y.dot(&xv);
+        if yx.abs() <= 1e-12 * xv.norm() {
+            return Err(AeroError::Unsupported(
+                "root adjoint: y^T x = 0 (a defective root has no derivative)".into(),
+            ));
+        }
+        let map = &structure.map;
+        let nf = map.n_f();
+        let to_f = |rows: &Rows, w: &[f64]| -> Vec<f64> {
+            let mut v = vec![0.0; nf];
+            for (row, wi) in rows.iter().zip(w) {
+                for &(g, c) in row {
+                    for &(f, t) in map.terms(g) {
+                        v[f as usize] += t * c * wi;
+                    }
+                }
+            }
+            v
+        };
+        let qx = &self.q_matrix * &xv;
+        let b = structure.factor().solve(&to_f(d, qx.as_slice()));
+        let a = structure.factor().solve(&to_f(alpha, y.as_slice()));
+        Ok(RootAdjoint {
+            q,
+            a,
+            b,
+            yx,
+            left_residual,
         })
     }
 

@@ -286,18 +286,69 @@ impl Assembler {
     fn to_nodal_frames(&self, dofs: &[usize], k: &mut DMatrix<f64>) {
         let nn = dofs.len() / 6;
         let rots: Vec<Option<Matrix3<f64>>> = (0..nn).map(|a| self.node_rot[dofs[6 * a] / 6]).collect();
-        if rots.iter().all(Option::is_none) {
-            return;
-        }
-        let n = dofs.len();
-        let mut t = DMatrix::<f64>::identity(n, n);
-        for (a, r) in rots.iter().enumerate() {
-            if let Some(r) = r {
-                t.view_mut((6 * a, 6 * a), (3, 3)).copy_from(r);
-                t.view_mut((6 * a + 3, 6 * a + 3), (3, 3)).copy_from(r);
-            }
-        }
-        let out = t.transpose() * &*k * &t;
-        k.copy_from(&out);
+        rotate_to_nodal_frames(&rots, k);
     }
+}
+
+/// `k <- T^T k T` with `T = diag(R_a, R_a)` per node `a` (`None`: identity).
+fn rotate_to_nodal_frames(rots: &[Option<Matrix3<f64>>], k: &mut DMatrix<f64>) {
+    if rots.iter().all(Option::is_none) {
+        return;
+    }
+    let n = k.nrows();
+    let mut t = DMatrix::<f64>::identity(n, n);
+    for (a, r) in rots.iter().enumerate() {
+        if let Some(r) = r {
+            t.view_mut((6 * a, 6 * a), (3, 3)).copy_from(r);
+            t.view_mut((6 * a + 3, 6 * a + 3), (3, 3)).copy_from(r);
+        }
+    }
+    let out = t.transpose() * &*k * &t;
+    k.copy_from(&out);
+}
+
+/// `a^T K_e b`: the bilinear form of one element's stiffness (in its nodes' displacement
+/// frames, as assembled) with two f-set vectors of `map` (the element's g DOFs through the
+/// map's constraint terms). Sensitivities contract element derivative matrices this way,
+/// without assembling them.
+pub fn element_stiffness_form(map: &DofMap, geometry: &Geometry, e: &dyn Element, a: &[f64], b: &[f64]) -> f64 {
+    if !e.has_stiffness() {
+        return 0.0;
+    }
+    let nodes = e.nodes();
+    let n = 6 * nodes.len();
+    let mut k = DMatrix::zeros(n, n);
+    e.stiffness(&mut k);
+    if e.frame() == MatrixFrame::Basic {
+        let rots: Vec<Option<Matrix3<f64>>> = nodes
+            .iter()
+            .map(|nd| {
+                geometry
+                    .displacement_frame(*nd)
+                    .map(|f| f.basic_from_local)
+                    .filter(|r| (r - Matrix3::identity()).amax() > 0.0)
+            })
+            .collect();
+        rotate_to_nodal_frames(&rots, &mut k);
+    }
+    let on_element = |v: &[f64]| -> Vec<f64> {
+        nodes
+            .iter()
+            .flat_map(|nd| {
+                let base = map.node_index(*nd).map(|i| 6 * i);
+                (0..6).map(move |d| base.map(|b| b + d))
+            })
+            .map(|g| {
+                g.map_or(0.0, |g| {
+                    map.terms(g)
+                        .iter()
+                        .map(|(f, c)| c * v.get(*f as usize).copied().unwrap_or(0.0))
+                        .sum()
+                })
+            })
+            .collect()
+    };
+    let (ae, be) = (on_element(a), on_element(b));
+    let kb = &k * nalgebra::DVector::from_vec(be);
+    ae.iter().zip(kb.iter()).map(|(x, y)| x * y).sum()
 }

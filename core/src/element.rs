@@ -79,6 +79,13 @@ pub trait Element: Send + Sync + std::fmt::Debug {
     }
     /// Add the stiffness into `k` (`6n x 6n`, zeroed).
     fn stiffness(&self, k: &mut DMatrix<f64>);
+    /// Whether the stiffness is a linear function of the element's material matrices (no
+    /// condensed internal modes, no stiffness taken from a material-dependent ratio): then its
+    /// derivative in a material angle is exact from a few builds at other angles (the
+    /// divergence sensitivities). `false` unless the element type says so.
+    fn stiffness_linear_in_material(&self) -> bool {
+        false
+    }
     /// Add the mass into `m` (`6n x 6n`, zeroed); `false` if the element has no mass.
     /// Structural mass is per unit of the model's mass unit before WTMASS scaling.
     fn mass(&self, kind: MassKind, m: &mut DMatrix<f64>) -> bool {

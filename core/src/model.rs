@@ -979,6 +979,13 @@ impl Model {
         Ok(out)
     }
 
+    /// One element card (of this model, or a variant of one: the same nodes and properties)
+    /// built through its registered type against this model's properties and `geometry`: the
+    /// element of a design change without rebuilding the model (sensitivities).
+    pub fn build_card(&self, c: &Card, geometry: &Geometry) -> Result<Box<dyn Element>, ModelError> {
+        self.build_element(c, &BuildContext { model: self, geometry })
+    }
+
     /// One element card through its registered type, with its nodes checked.
     fn build_element(&self, c: &Card, ctx: &BuildContext<'_>) -> Result<Box<dyn Element>, ModelError> {
         let Some(t) = registry::element_type(&c.name) else {

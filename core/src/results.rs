@@ -349,6 +349,14 @@ pub struct CaseResult {
     pub flutter_hz: Option<f64>,
     /// The case's flutter analysis, when the study asks for flutter.
     pub flutter: Option<CaseFlutter>,
+    /// The divergence sensitivities of `[output] sensitivities` by results.csv column
+    /// (`dq_psi_d_<name>`: psi per unit of the parameter, per degree for angles); `None` where
+    /// the case has no such parameter, does not diverge or its root has no derivative.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub sensitivities: BTreeMap<String, Option<f64>>,
+    /// Why the sensitivities are missing, if they are (a repeated root).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivity_note: Option<String>,
     /// Why the case failed, if it did.
     pub error: Option<String>,
 }

@@ -56,6 +56,24 @@ pub fn thesis_lattice_with(p: &ThesisParams, sweep_deg: f64, per_bay: u32, chord
     Ok(Lattice::new(vec![pf.surface()?]))
 }
 
+/// The generated wing of case `c` (a thesis source) with the given skin, as cards.
+pub(crate) fn thesis_wing(study: &Study, c: &CaseSpec, skin: Skin) -> Result<wingdiv_core::model::Model, String> {
+    let source = study.source.with_params(&c.params).map_err(|(_, e)| e)?;
+    let ModelSource::Thesis(p) = &source else {
+        return Err("the generated wing needs a thesis source".into());
+    };
+    let wing = BannermanWing {
+        sweep_deg: c.sweep_deg,
+        skin,
+        skin_element: c.skin_element.unwrap_or(SkinElement::Cquad2),
+        // The mass model of `[model.thesis]` (aluminum 0.1 lb/in³, graphite/epoxy plies
+        // 0.057 lb/in³, optional skin NSM): the thesis gives no mass; stiffness, and so
+        // every divergence number, does not depend on it.
+        mass: needs_mass(study),
+    };
+    wing.model_with(p).map_err(|e| e.to_string())
+}
+
 /// A case's structural model (built: elements made once; a deck source's is shared, not
 /// copied), its SPC set and its lattice.
 pub fn case_model(study: &Study, c: &CaseSpec) -> Result<(BuiltModel, Option<u32>, Lattice), String> {
@@ -66,16 +84,7 @@ pub fn case_model(study: &Study, c: &CaseSpec) -> Result<(BuiltModel, Option<u32
                 None => Skin::Aluminum,
                 Some(a) => Skin::Plies(a),
             };
-            let wing = BannermanWing {
-                sweep_deg: c.sweep_deg,
-                skin,
-                skin_element: c.skin_element.unwrap_or(SkinElement::Cquad2),
-                // The mass model of `[model.thesis]` (aluminum 0.1 lb/in³, graphite/epoxy plies
-                // 0.057 lb/in³, optional skin NSM): the thesis gives no mass; stiffness, and so
-                // every divergence number, does not depend on it.
-                mass: needs_mass(study),
-            };
-            let model = wing.model_with(p).map_err(|e| e.to_string())?;
+            let model = thesis_wing(study, c, skin)?;
             Ok((
                 model.build().map_err(|e| e.to_string())?,
                 Some(1),
@@ -171,6 +180,12 @@ fn blank_result(study: &Study, c: &CaseSpec) -> CaseResult {
         flutter_speed_fts: None,
         flutter_hz: None,
         flutter: None,
+        sensitivities: study
+            .sensitivities
+            .iter()
+            .map(|n| (crate::sensitivity::Param::column(n), None))
+            .collect(),
+        sensitivity_note: None,
         error: None,
     }
 }
@@ -219,10 +234,10 @@ pub(crate) fn run_group(
                 ..SolveOptions::from_params(&model)
             },
         )
-        .map(|s| (s, lattice))
+        .map(|s| (s, lattice, Arc::clone(&model.model)))
         .map_err(|e| e.to_string())
     });
-    let (structure, lattice) = match built {
+    let (structure, lattice, cards) = match built {
         Ok(x) => x,
         Err(e) => {
             for c in cases {
@@ -267,7 +282,9 @@ pub(crate) fn run_group(
         match entry {
             Err(e) => r.error = Some(e.clone()),
             Ok((rows, apf)) => {
-                if let Err(e) = solve_case(study, c, eigen, &structure, &lattice, rows, apf, &natural, &mut r) {
+                if let Err(e) = solve_case(
+                    study, c, eigen, &structure, &cards, &lattice, rows, apf, &natural, &mut r,
+                ) {
                     r.error = Some(e);
                 } else if let (Some(f), Some(basis), true) = (&study.flutter, &flutter_basis, c.flutter) {
                     let key = (
@@ -360,6 +377,7 @@ fn solve_case(
     c: &CaseSpec,
     eigen: &EigenMethod,
     structure: &Structure,
+    cards: &wingdiv_core::model::Model,
     lattice: &Lattice,
     rows: &SplineMatrix,
     angles_per_force: &Arc<nalgebra::DMatrix<f64>>,
@@ -396,6 +414,16 @@ fn solve_case(
     let u_fts = (2.0 * q_psf / study.density_slug_ft3).sqrt();
     r.speed_fts = Some(u_fts);
     r.speed = Some(u_fts / study.fts_per_speed);
+    if !study.sensitivities.is_empty() {
+        let (values, note) =
+            crate::sensitivity::divergence(study, c, cards, structure, rows, &system, &roots, root.q, &root.mode)?;
+        let psi_per_model = study.pa_per_pressure / 6894.757293168361;
+        r.sensitivities = values
+            .into_iter()
+            .map(|(n, v)| (crate::sensitivity::Param::column(&n), v.map(|d| d * psi_per_model)))
+            .collect();
+        r.sensitivity_note = note;
+    }
     if computes_modes(study) {
         let mut mode = mode_of(structure, lattice, rows, &system, root.q, &root.mode);
         mode.stored = study.modes;

@@ -29,6 +29,8 @@
 //! natural_modes = 0                     # lowest natural modes per structure, for recordings
 //! roots = 6                             # lowest roots kept per case
 //! export_bdf = false                    # write every case as a deck into dir/bdf
+//! sensitivities = []                    # e.g. ["fiber_deg", "ply3_deg"]: dq_psi_d_<name>
+//!                                       # (psi per degree) by the adjoint (crate::sensitivity)
 //! flutter = false                       # flutter of every case: see the [flutter] table
 //!                                       # (crate::flutter_file) and results.csv's
 //!                                       # flutter_speed, flutter_speed_fts, flutter_hz
@@ -150,6 +152,8 @@ pub struct OutputTable {
     pub export_bdf: bool,
     /// Solve the flutter of every case (the `[flutter]` table).
     pub flutter: Spanned<bool>,
+    /// Parameters whose divergence sensitivities `dq_psi_d_<name>` are reported.
+    pub sensitivities: Spanned<Vec<String>>,
 }
 
 impl Default for OutputTable {
@@ -162,6 +166,7 @@ impl Default for OutputTable {
             roots: Spanned::new(0..0, 6),
             export_bdf: false,
             flutter: Spanned::new(0..0, false),
+            sensitivities: Spanned::new(0..0, Vec::new()),
         }
     }
 }
@@ -301,6 +306,25 @@ impl OutputTable {
                 ErrorClass::Range,
                 format!("roots = {}: expected at least 1", self.roots.get_ref()),
             ));
+        }
+        let mut seen = std::collections::BTreeSet::new();
+        for n in self.sensitivities.get_ref() {
+            if crate::sensitivity::Param::parse(n).is_none() {
+                v.push(located(
+                    self.sensitivities.span().start,
+                    ErrorClass::Range,
+                    format!(
+                        "sensitivities: '{n}' is not a parameter wingdiv differentiates; expected fiber_deg or ply<k>_deg \
+                         (k = 1, 2, ...: one ply's angle)"
+                    ),
+                ));
+            } else if !seen.insert(n.as_str()) {
+                v.push(located(
+                    self.sensitivities.span().start,
+                    ErrorClass::Range,
+                    format!("sensitivities: '{n}' is listed twice"),
+                ));
+            }
         }
         if !(0..=100).contains(self.natural_modes.get_ref()) {
             v.push(located(

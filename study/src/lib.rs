@@ -24,6 +24,7 @@ pub mod flutter_file;
 pub mod jobs;
 pub mod resume;
 mod runner;
+pub mod sensitivity;
 pub mod session;
 pub mod sol144;
 pub mod source;
@@ -113,6 +114,8 @@ pub struct Study {
     pub export_bdf: bool,
     /// Flutter of every case (`[output] flutter = true` and `[flutter]`).
     pub flutter: Option<flutter_file::StudyFlutter>,
+    /// Parameters of the divergence sensitivities (`[output] sensitivities`).
+    pub sensitivities: Vec<String>,
     /// Pascals per model pressure unit.
     pub pa_per_pressure: f64,
     /// Density in slug/ft³.
@@ -403,6 +406,7 @@ impl Study {
             natural_modes: (*f.output.natural_modes.get_ref()).max(0) as usize,
             export_bdf: f.output.export_bdf,
             flutter,
+            sensitivities: f.output.sensitivities.get_ref().clone(),
             pa_per_pressure: pa,
             density_slug_ft3: f.flight.density.get_ref()
                 * file::density_unit_slugft3(f.flight.density_unit.get_ref()).unwrap_or(1.0),
@@ -444,6 +448,9 @@ impl Study {
         h.write(source.as_bytes());
         for c in &self.cases {
             h.write(format!("\n{}", c.fingerprint_text()).as_bytes());
+        }
+        if !self.sensitivities.is_empty() {
+            h.write(format!("\nsensitivities {:?}", self.sensitivities).as_bytes());
         }
         if let Some(f) = &self.flutter {
             h.write(format!("\nflutter {}", f.fingerprint_text()).as_bytes());

@@ -536,6 +536,8 @@ pub fn read_recording(path: &Path) -> Result<Recording, ReplayError> {
                 .and_then(|f| f.flutter.as_ref())
                 .map(|x| x.frequency_hz),
             flutter,
+            sensitivities: r.sensitivities.clone(),
+            sensitivity_note: r.sensitivity_note.clone(),
             error: r.error.clone(),
         });
         completed_ns.push(t);

@@ -7,6 +7,7 @@
 //! param_<key>...   (one per extra study parameter, keys sorted)
 //! diverges, q, q_psi, speed_fts, speed, ratio,
 //! flutter_speed, flutter_speed_fts, flutter_hz   (only when the study asks for flutter)
+//! dq_psi_d_<name>, ...                            (with [output] sensitivities, by name)
 //! root<i>_q, root<i>_imag, root<i>_kind ...   (i = 1.. the most roots any case reports)
 //! error
 //! ```
@@ -40,6 +41,13 @@ pub fn csv_string(results: &[&CaseResult]) -> String {
     let flutter = results
         .iter()
         .any(|r| r.flutter.is_some() || r.error.as_deref().is_some_and(|e| e.starts_with("flutter")));
+    // The sensitivity columns of `[output] sensitivities`, by name (every case carries every
+    // requested name).
+    let sensitivities: Vec<&str> = results
+        .iter()
+        .find(|r| !r.sensitivities.is_empty())
+        .map(|r| r.sensitivities.keys().map(String::as_str).collect())
+        .unwrap_or_default();
     let mut header: Vec<String> = [
         "case",
         "skin",
@@ -64,6 +72,7 @@ pub fn csv_string(results: &[&CaseResult]) -> String {
     if flutter {
         header.extend(["flutter_speed", "flutter_speed_fts", "flutter_hz"].map(String::from));
     }
+    header.extend(sensitivities.iter().map(|s| s.to_string()));
     for i in 1..=n_roots {
         header.extend([format!("root{i}_q"), format!("root{i}_imag"), format!("root{i}_kind")]);
     }
@@ -96,6 +105,11 @@ pub fn csv_string(results: &[&CaseResult]) -> String {
         if flutter {
             row.extend([opt(r.flutter_speed), opt(r.flutter_speed_fts), opt(r.flutter_hz)]);
         }
+        row.extend(
+            sensitivities
+                .iter()
+                .map(|s| opt(r.sensitivities.get(*s).copied().flatten())),
+        );
         for i in 0..n_roots {
             match r.roots.get(i) {
                 Some(root) => row.extend([num(root.q), num(root.imag), root.kind.to_string()]),

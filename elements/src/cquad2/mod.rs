@@ -58,6 +58,10 @@ impl Element for Cquad2 {
     fn stiffness(&self, k: &mut DMatrix<f64>) {
         *k += &self.k;
     }
+    fn stiffness_linear_in_material(&self) -> bool {
+        // membrane and bending integrate the rotated G1/G2/G3 directly (no condensation)
+        true
+    }
     fn mass(&self, _kind: MassKind, m: &mut DMatrix<f64>) -> bool {
         for (n, mn) in self.nodal_mass.iter().enumerate() {
             for d in 0..3 {

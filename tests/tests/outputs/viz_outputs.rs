@@ -108,6 +108,8 @@ fn case(
         flutter_speed_fts: None,
         flutter_hz: None,
         flutter: None,
+        sensitivities: Default::default(),
+        sensitivity_note: None,
         error: None,
     }
 }

@@ -24,6 +24,7 @@ mod divergence_ha144b;
 mod divergence_ha145c;
 mod divergence_power_iteration;
 mod divergence_residuals;
+mod divergence_sensitivity;
 mod divergence_straight_beam;
 mod divergence_support;
 mod divergence_swept_beam;

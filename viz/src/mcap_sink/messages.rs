@@ -154,6 +154,13 @@ pub struct CaseResultMessage {
     pub roots: Vec<RootMessage>,
     /// The divergence mode, when the study asks for modes and the case diverges.
     pub mode: Option<ModeMessage>,
+    /// The divergence sensitivities by results.csv column (`dq_psi_d_<name>`, psi per unit;
+    /// null where the case has none), with `[output] sensitivities`.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub sensitivities: std::collections::BTreeMap<String, Option<f64>>,
+    /// Why the sensitivities are missing (a repeated root), if they are.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensitivity_note: Option<String>,
     /// Why the case failed, if it did.
     pub error: Option<String>,
 }

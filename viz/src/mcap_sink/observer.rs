@@ -210,6 +210,8 @@ impl McapObserver {
                         })
                         .collect(),
                     mode,
+                    sensitivities: r.sensitivities.clone(),
+                    sensitivity_note: r.sensitivity_note.clone(),
                     error: r.error.clone(),
                 };
                 o.write(TOPIC_CASE_RESULT, seq, t, &msg)?;

@@ -1,0 +1,235 @@
+//! Analytic sensitivities of the divergence root (issue 17, first rung): `dq_D/dp` for the
+//! generated wing's ply angles, by the adjoint of the divergence eigenproblem
+//! ([`wingdiv_aero::divergence::RootAdjoint`]: left and right eigenvectors, two solves on
+//! the stiffness factor) and the element stiffness derivatives, contracted element by element.
+//!
+//! ```text
+//!   parameters   fiber_deg     the case's fiber angle theta (every ply that follows it, with
+//!                              its slope d angle / d theta of the layup: +1, -1 or 0)
+//!                ply<k>_deg    the angle of ply k alone (1-based, thesis ply order)
+//!   dK_e/dp      for each skin element whose material angle field moves with p (found by
+//!                generating the wing with p + 1 deg and comparing the cards: the generator's
+//!                angle is affine in p): CLT's rotated lamina stiffness is exactly
+//!                Qbar(phi) = U0 + U1 cos 2phi + V1 sin 2phi + U2 cos 4phi + V2 sin 4phi, and the
+//!                element stiffness is linear in it, so K_e(phi) is that trigonometric
+//!                polynomial with matrix coefficients: five element builds at phi_j = phi +
+//!                j pi/5 give the coefficients exactly (a 5-point DFT) and
+//!                dK_e/dphi = sum_j W_j K_e(phi_j),  W_j = (2/5) (2 sin(2 pi j/5) + 4 sin(4 pi j/5))
+//!                (exact to round-off: no step, no truncation)
+//!   dq/dp        q^2 sum_e slope_e (pi/180) a_e^T dK_e/dphi b_e / (y^T x)
+//! ```
+//! A root within 1e-6 (relative, in 1/q) of another is repeated or coalescing: no derivative
+//! is given and the case says so.
+
+use crate::Study;
+use crate::expand::{CaseSpec, Layup};
+use wingdiv_aero::divergence::{AeroelasticSystem, Roots, root_separation};
+use wingdiv_aero::spline::SplineMatrix;
+use wingdiv_core::Structure;
+use wingdiv_core::assembly::element_stiffness_form;
+use wingdiv_core::card::Field;
+use wingdiv_core::model::Model;
+
+/// Relative separation (in 1/q) below which a root counts as repeated.
+pub const REPEATED_ROOT: f64 = 1e-6;
+
+/// A structural parameter wingdiv differentiates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Param {
+    /// The case's fiber angle (deg).
+    FiberDeg,
+    /// The angle of one ply (0-based index; deg).
+    PlyDeg(usize),
+}
+
+impl Param {
+    /// A parameter by its study-file name (`fiber_deg`, `ply3_deg`).
+    pub fn parse(name: &str) -> Option<Param> {
+        if name == "fiber_deg" {
+            return Some(Param::FiberDeg);
+        }
+        let k: usize = name.strip_prefix("ply")?.strip_suffix("_deg")?.parse().ok()?;
+        (k >= 1).then_some(Param::PlyDeg(k - 1))
+    }
+
+    /// The column name of `dq_psi/dp` in results.csv.
+    pub fn column(name: &str) -> String {
+        format!("dq_psi_d_{name}")
+    }
+
+    /// The ply angles' change per unit parameter (deg/deg), `None` where the case has no such
+    /// parameter (aluminum skins, a ply beyond the layup).
+    fn slopes(self, c: &CaseSpec) -> Option<Vec<f64>> {
+        let theta = c.fiber_deg.unwrap_or(0.0);
+        let base = c.layup.angles(theta)?;
+        match self {
+            Param::FiberDeg => {
+                c.fiber_deg?;
+                let up = c.layup.angles(theta + 1.0)?;
+                Some(up.iter().zip(&base).map(|(a, b)| a - b).collect())
+            }
+            Param::PlyDeg(k) => (k < base.len()).then(|| (0..base.len()).map(|i| f64::from(i == k)).collect()),
+        }
+    }
+}
+
+/// The weights of the exact derivative at phi_0 of a trigonometric polynomial with harmonics
+/// 0, 2 and 4 (period pi) from its values at phi_0 + j pi/5, j = 0..5 (per radian).
+pub fn trig_derivative_weights() -> [f64; 5] {
+    let mut w = [0.0; 5];
+    for (j, wj) in w.iter_mut().enumerate() {
+        let t = 2.0 * std::f64::consts::PI * j as f64 / 5.0;
+        *wj = 0.4 * (2.0 * t.sin() + 4.0 * (2.0 * t).sin());
+    }
+    w
+}
+
+/// `a^T (dK/dp) b` for parameter `p` of case `c`: the skin elements whose material angle
+/// moves with `p`, each differentiated exactly in its angle (module documentation).
+#[allow(clippy::too_many_arguments)]
+fn stiffness_form(
+    study: &Study,
+    c: &CaseSpec,
+    p: Param,
+    model: &Model,
+    structure: &Structure,
+    a: &[f64],
+    b: &[f64],
+    note: &mut Option<String>,
+) -> Result<Option<f64>, String> {
+    let Some(slopes) = p.slopes(c) else {
+        return Ok(None);
+    };
+    let theta = c.fiber_deg.unwrap_or(0.0);
+    let Some(base) = c.layup.angles(theta) else {
+        return Ok(None);
+    };
+    let moved: Vec<f64> = base.iter().zip(&slopes).map(|(a, s)| a + s).collect();
+    let other = crate::case::thesis_wing(study, c, wingdiv_core::generate::bannerman::Skin::Plies(moved))?;
+    let weights = trig_derivative_weights();
+    let mut form = 0.0;
+    for (id, card) in &model.elements {
+        let Some(moved_card) = other.elements.get(id) else {
+            return Err(format!("sensitivity: element {id} is missing from the moved wing"));
+        };
+        let Some((field, slope)) = angle_change(card, moved_card)? else {
+            continue;
+        };
+        let phi0 = match card.fields.get(field) {
+            Some(Field::Real(v)) => *v,
+            Some(Field::Int(v)) => *v as f64,
+            _ => 0.0,
+        };
+        let mut sum = 0.0;
+        for (j, w) in weights.iter().enumerate() {
+            let mut at = card.clone();
+            at.fields[field] = Field::Real(phi0 + 36.0 * j as f64);
+            let e = model
+                .build_card(&at, &structure.geometry)
+                .map_err(|e| format!("sensitivity: {e}"))?;
+            if !e.stiffness_linear_in_material() {
+                *note = Some(format!(
+                    "sensitivities: {} {} is not linear in its material (e.g. CQUAD4's condensed QM6 modes): its angle \
+                     derivative is not implemented; the angle sensitivities are left empty (CQUAD2 skins have them)",
+                    card.name, id
+                ));
+                return Ok(None);
+            }
+            sum += w * element_stiffness_form(&structure.map, &structure.geometry, e.as_ref(), a, b);
+        }
+        // `sum` is per radian of the element's angle; the parameter is in degrees.
+        form += slope * sum * (std::f64::consts::PI / 180.0);
+    }
+    Ok(Some(form))
+}
+
+/// The one field in which two cards of the same element differ, with its change (deg per
+/// unit parameter, wrapped to (-180, 180]); `None` if they are equal. Any other difference
+/// (another field, a non-number) is an error: the parameter moves something that is not a
+/// material angle.
+fn angle_change(
+    base: &wingdiv_core::card::Card,
+    moved: &wingdiv_core::card::Card,
+) -> Result<Option<(usize, f64)>, String> {
+    let num = |f: Option<&Field>| match f {
+        Some(Field::Real(v)) => Some(*v),
+        Some(Field::Int(v)) => Some(*v as f64),
+        Some(Field::Blank) | None => Some(0.0),
+        Some(Field::Str(_)) => None,
+    };
+    let n = base.fields.len().max(moved.fields.len());
+    let mut found = None;
+    for i in 0..n {
+        if base.fields.get(i) == moved.fields.get(i) {
+            continue;
+        }
+        let (Some(x), Some(y)) = (num(base.fields.get(i)), num(moved.fields.get(i))) else {
+            return Err(format!("sensitivity: {} field {} is not a number", base.name, i + 1));
+        };
+        if found.is_some() || i >= base.fields.len() {
+            return Err(format!(
+                "sensitivity: the parameter moves more than the material angle of {} (field {})",
+                base.name,
+                i + 1
+            ));
+        }
+        let d = (y - x + 180.0).rem_euclid(360.0) - 180.0;
+        found = Some((i, d));
+    }
+    Ok(found)
+}
+
+/// `dq/dp` by parameter name (`None`: the case has no such parameter, or no derivative), and
+/// why they are missing where they are.
+pub(crate) type Sensitivities = (Vec<(String, Option<f64>)>, Option<String>);
+
+/// The sensitivities of case `c`'s divergence root `q` (model pressure) with right
+/// eigenvector `x`: `dq/dp` in model pressure per unit parameter for each requested name
+/// (`None` where the case has no such parameter), or a note where the root is repeated.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn divergence(
+    study: &Study,
+    c: &CaseSpec,
+    model: &Model,
+    structure: &Structure,
+    rows: &SplineMatrix,
+    system: &AeroelasticSystem,
+    roots: &Roots,
+    q: f64,
+    x: &[f64],
+) -> Result<Sensitivities, String> {
+    let names = &study.sensitivities;
+    if names.is_empty() {
+        return Ok((Vec::new(), None));
+    }
+    let sep = root_separation(roots, q);
+    if sep < REPEATED_ROOT {
+        return Ok((
+            names.iter().map(|n| (n.clone(), None)).collect(),
+            Some(format!(
+                "sensitivities: the divergence root q = {q:.6e} is repeated or coalescing (the nearest root is {sep:.1e} \
+                 away, relative): it has no derivative"
+            )),
+        ));
+    }
+    if !matches!(study.source, crate::ModelSource::Thesis(_)) || matches!(c.layup, Layup::Aluminum) {
+        return Ok((names.iter().map(|n| (n.clone(), None)).collect(), None));
+    }
+    let adj = system
+        .root_adjoint(structure, &rows.d, &rows.alpha, q, x)
+        .map_err(|e| format!("sensitivity: {e}"))?;
+    if adj.left_residual.is_nan() || adj.left_residual > 1e-8 {
+        return Err(format!(
+            "sensitivity: the left eigenvector of q = {q:.6e} has residual {:.1e} (> 1e-8)",
+            adj.left_residual
+        ));
+    }
+    let mut out = Vec::with_capacity(names.len());
+    let mut note = None;
+    for name in names {
+        let p = Param::parse(name).ok_or_else(|| format!("sensitivity: unknown parameter {name}"))?;
+        let form = stiffness_form(study, c, p, model, structure, &adj.a, &adj.b, &mut note)?;
+        out.push((name.clone(), form.map(|f| adj.dq(f))));
+    }
+    Ok((out, note))
+}

@@ -1,0 +1,175 @@
+//! Analytic divergence sensitivities (issue 17, first rung): `dq_psi/dp` by the adjoint of the
+//! divergence eigenproblem and exact element angle derivatives (`wingdiv_study::sensitivity`)
+//! against central finite differences of the whole analysis (study runs at p +- h).
+//!
+//! Reference: the finite differences, Richardson-extrapolated from steps h = 0.01 and 0.02 deg
+//! (truncation O(h^4), negligible; what remains is the round-off of four eigen solutions over
+//! 0.02 deg). Tolerance: the issue's 1e-6 relative for a simple root; measured 1e-9 to 1.6e-7. Cases: the thesis wing (CQUAD2 skins,
+//! thesis lattice, indirect spline), case 1 (ten plies at θ) and case 2 (seven at θ, then 90,
+//! 45, -45) at 15 and 30 deg forward sweep, θ = 20: the fiber angle, ply 1 (follows θ) and
+//! ply 9 (the fixed 45 deg ply of case 2). Also: aluminum cases and CQUAD4 skins leave the
+//! columns empty (CQUAD4's condensed QM6 modes are not linear in the material: a note says so),
+//! the columns equal results.json, an unknown parameter is refused with its line, and the
+//! repeated-root check.
+
+use wingdiv_aero::divergence::{Root, RootKind, Roots, root_separation};
+use wingdiv_core::generate::bannerman::layup;
+use wingdiv_core::results::CaseResult;
+use wingdiv_elements as _;
+use wingdiv_plugins as _;
+use wingdiv_study::{RunOptions, Study, run};
+
+const HEAD: &str = r#"
+name = "sensitivity"
+[model]
+source = "thesis"
+[flight]
+density = 0.002377
+units = "in-lbf-s"
+speed_unit = "ft/s"
+[output]
+sinks = ["tables"]
+sensitivities = ["fiber_deg", "ply1_deg", "ply9_deg"]
+[aero_settings]
+thesis-lattice = { aligned_limit = true }
+"#;
+
+fn results(cases: &str) -> Vec<CaseResult> {
+    let s = Study::parse(&format!("{HEAD}{cases}"), "sensitivity.toml", std::path::Path::new("."))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let sum = run(&s, &RunOptions::default(), &mut ());
+    for r in &sum.results {
+        assert!(r.error.is_none(), "{}: {:?}", r.case, r.error);
+    }
+    sum.results
+}
+
+fn plies(angles: &[f64]) -> String {
+    let a: Vec<String> = angles.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", a.join(", "))
+}
+
+/// q_psi of the case with the given ply angles (layup = "plies").
+fn q_with(sweep: f64, angles: &[Vec<f64>]) -> Vec<f64> {
+    let lists: Vec<String> = angles.iter().map(|a| plies(a)).collect();
+    let r = results(&format!(
+        "[[cases]]\nlayup = \"plies\"\nplies = [{}]\nskin_element = \"cquad2\"\nsweep_deg = {sweep}\nfiber_deg = 0\n",
+        lists.join(", ")
+    ));
+    r.iter().map(|r| r.q_psi.expect("diverges")).collect()
+}
+
+/// Richardson-extrapolated central difference of q_psi in ply angles moved by `slopes`.
+fn fd(sweep: f64, base: &[f64], slopes: &[f64]) -> f64 {
+    let at = |s: f64| -> Vec<f64> { base.iter().zip(slopes).map(|(a, d)| a + s * d).collect() };
+    let (h1, h2) = (0.01, 0.02);
+    let q = q_with(sweep, &[at(h1), at(-h1), at(h2), at(-h2)]);
+    let d1 = (q[0] - q[1]) / (2.0 * h1);
+    let d2 = (q[2] - q[3]) / (2.0 * h2);
+    (4.0 * d1 - d2) / 3.0
+}
+
+#[test]
+fn divergence_sensitivities_match_central_differences() {
+    let theta = 20.0;
+    let r = results(
+        "[[cases]]\nlayup = [\"case1\", \"case2\"]\nskin_element = \"cquad2\"\nsweep_deg = [15, 30]\nfiber_deg = 20\n",
+    );
+    assert_eq!(r.len(), 4);
+    let mut worst: f64 = 0.0;
+    for c in &r {
+        let case = if c.case.starts_with("case1") { 1 } else { 2 };
+        let base = layup(case, theta);
+        let get = |n: &str| {
+            c.sensitivities
+                .get(n)
+                .copied()
+                .flatten()
+                .unwrap_or_else(|| panic!("{}: no {n} ({:?})", c.case, c.sensitivity_note))
+        };
+        let fiber: Vec<f64> = base
+            .iter()
+            .enumerate()
+            .map(|(i, _)| f64::from(i < 7 || case == 1))
+            .collect();
+        let unit = |k: usize| -> Vec<f64> { (0..base.len()).map(|i| f64::from(i == k)).collect() };
+        for (name, slopes) in [
+            ("dq_psi_d_fiber_deg", fiber),
+            ("dq_psi_d_ply1_deg", unit(0)),
+            ("dq_psi_d_ply9_deg", unit(8)),
+        ] {
+            let analytic = get(name);
+            let reference = fd(c.sweep_deg, &base, &slopes);
+            let rel = (analytic - reference).abs() / reference.abs();
+            eprintln!(
+                "{} {name}: adjoint {analytic:.12e}, central differences {reference:.12e}, rel {rel:.1e}",
+                c.case
+            );
+            worst = worst.max(rel);
+            assert!(rel < 1e-6, "{} {name}: {analytic} vs {reference} ({rel:.2e})", c.case);
+        }
+    }
+    eprintln!("worst relative difference {worst:.1e}");
+}
+
+#[test]
+fn sensitivities_are_empty_where_they_do_not_apply_and_named_in_the_table() {
+    let r = results(
+        "[[cases]]\nlayup = \"aluminum\"\nsweep_deg = 30\n[[cases]]\nlayup = \"case1\"\nskin_element = \"cquad4\"\nsweep_deg = 30\nfiber_deg = 20\n",
+    );
+    assert_eq!(r.len(), 2);
+    for c in &r {
+        assert_eq!(c.sensitivities.len(), 3, "{}", c.case);
+        assert!(
+            c.sensitivities.values().all(Option::is_none),
+            "{}: {:?}",
+            c.case,
+            c.sensitivities
+        );
+    }
+    assert!(r[0].sensitivity_note.is_none());
+    let note = r[1].sensitivity_note.as_deref().expect("a note on CQUAD4");
+    assert!(note.contains("CQUAD4") && note.contains("not linear"), "{note}");
+    // The columns, by name, after the divergence columns.
+    let refs: Vec<&CaseResult> = r.iter().collect();
+    let csv = wingdiv_viz::tables::csv_string(&refs);
+    let header = csv.lines().next().expect("header");
+    assert!(
+        header.contains(",ratio,dq_psi_d_fiber_deg,dq_psi_d_ply1_deg,dq_psi_d_ply9_deg,"),
+        "{header}"
+    );
+    // An unknown parameter is refused with its line.
+    let bad = HEAD.replace("\"ply9_deg\"]", "\"ply9_deg\", \"spar_deg\"]") + "[[cases]]\nlayup = \"case1\"\n";
+    let e = Study::parse(&bad, "s.toml", std::path::Path::new(".")).expect_err("refused");
+    assert!(
+        e.to_string().contains("line 11") && e.to_string().contains("'spar_deg' is not a parameter"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_repeated_root_is_detected() {
+    let root = |q: f64, imag: f64| Root {
+        q,
+        imag,
+        kind: if imag == 0.0 {
+            RootKind::Divergence
+        } else {
+            RootKind::Complex
+        },
+        mode: Vec::new(),
+        residual: 0.0,
+        operator_residual: 0.0,
+        converged: true,
+    };
+    let roots = Roots {
+        roots: vec![root(2.0, 0.0), root(2.0 * (1.0 + 1e-9), 0.0), root(5.0, 1.0)],
+    };
+    assert!(root_separation(&roots, 2.0) < wingdiv_study::sensitivity::REPEATED_ROOT);
+    let apart = Roots {
+        roots: vec![root(2.0, 0.0), root(2.5, 0.0), root(2.0, 0.3)],
+    };
+    let s = root_separation(&apart, 2.0);
+    // 1/2.5 vs 1/2: 0.2 relative; the complex pair 1/(2 + 0.3 i) is 0.148 away
+    assert!((s - (0.3f64 / (4.0f64 + 0.09).sqrt()) / 1.0).abs() < 1e-12, "{s}");
+}

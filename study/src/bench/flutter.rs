@@ -207,3 +207,29 @@ pub fn read_yardsticks(dir: &Path) -> Option<super::rows::FlutterYardsticks> {
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    // the element types and aero models register themselves when linked
+    use wingdiv_elements as _;
+    use wingdiv_plugins as _;
+
+    /// The quick size runs the whole path: every stage timed, the sizes as stated, a basis of
+    /// 8 positive frequencies, and a row that bench.json reads back.
+    #[test]
+    fn quick_size_runs_every_stage() {
+        let row = run(&FlutterSize::QUICK).unwrap_or_else(|e| panic!("{e}"));
+        for s in ["input", "structure", "modes", "spline", "gaf", "pk"] {
+            assert!(row.stages.contains_key(s), "no stage {s}: {:?}", row.stages.keys());
+        }
+        assert_eq!(
+            (row.dofs, row.boxes, row.modes, row.k_values, row.velocities),
+            (1500, 96, 8, 8, 50)
+        );
+        assert!(row.natural_hz.iter().all(|f| *f > 0.0), "{:?}", row.natural_hz);
+        let back: FlutterRow = serde_json::from_str(&serde_json::to_string(&row).expect("json")).expect("read back");
+        assert_eq!((back.dofs, back.boxes, back.stages.len()), (row.dofs, row.boxes, 6));
+        assert!(line(&row).starts_with("flutter r=4 "), "{}", line(&row));
+    }
+}

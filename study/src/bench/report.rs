@@ -588,7 +588,7 @@ pub(crate) fn flutter_text(v: Option<&FlutterRow>, yard: Option<&FlutterYardstic
     };
     let stages = ["input", "structure", "modes", "spline", "gaf", "pk"];
     let mut md = format!(
-        "r = {} ({} DOFs, {} free), {} boxes, {} modes, {} reduced frequencies, {} velocities, {} threads.\n\n| {} | total |\n|{}---: |\n|",
+        "r = {} ({} DOFs, {} free), {} boxes, {} modes, {} reduced frequencies, {} velocities, {} threads.\n\n| {} | total |\n|{} ---: |\n|",
         r.level,
         r.dofs,
         r.free_dofs,
@@ -638,7 +638,10 @@ pub(crate) fn flutter_text(v: Option<&FlutterRow>, yard: Option<&FlutterYardstic
         Some(y) => {
             md += "\nYardstick: the same SOL 145 deck through NASTRAN-95 and `wingdiv flutter --json` (release), \
                    median wall time of whole runs on this machine (`tools/bench/flutter_yardstick.py`, \
-                   `flutter_yardstick.json`).\n\n| deck | DOFs | boxes | modes | NASTRAN-95 (s) | wingdiv (s) | \
+                   `flutter_yardstick.json`; NASTRAN-95 is single-threaded, wingdiv uses both cores). U_F in deck \
+                   units, wingdiv with its default quartic kernel (MSC's); with the parabolic kernel, NASTRAN-95's, the \
+                   two agree within 0.13 % on every deck that flutters. The refined wings' 20 lowest modes are mostly \
+                   skin-panel modes that the spar-cap spline does not see: no flutter in range in either code.\n\n| deck | DOFs | boxes | modes | NASTRAN-95 (s) | wingdiv (s) | \
                    NASTRAN-95 / wingdiv | U_F NASTRAN-95 | U_F wingdiv |\n| --- | ---: | ---: | ---: | ---: | ---: | ---: | \
                    ---: | ---: |\n";
             let u = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.1}"));
@@ -745,6 +748,46 @@ mod tests {
         let md = dlm_text(&rows, None, &BTreeMap::new());
         assert!(md.contains("timing_reference.py"), "{md}");
         assert!(dlm_text(&[], None, &BTreeMap::new()).contains("--only dlm"));
+    }
+
+    /// The flutter section: stage times, the verdict on the target only at the target's size,
+    /// and the yardstick ratio (NASTRAN-95 over wingdiv).
+    #[test]
+    fn flutter_section_from_a_row() {
+        use super::super::rows::StageTime;
+        let stage = |s: f64| StageTime { s, peak_mib: 10.0 };
+        let mut row = FlutterRow {
+            level: 40,
+            dofs: 118_572,
+            free_dofs: 118_080,
+            boxes: 2040,
+            modes: 20,
+            k_values: 8,
+            velocities: 50,
+            threads: 2,
+            stages: BTreeMap::from([("modes".to_string(), stage(3.0)), ("gaf".to_string(), stage(4.0))]),
+            total_s: 12.0,
+            flutter_speed_fts: Some(1199.0),
+            flutter_hz: Some(20.0),
+            divergence_speed_fts: None,
+            natural_hz: vec![5.0],
+            peak_mib: 900.0,
+        };
+        let yard: FlutterYardsticks = serde_json::from_value(serde_json::json!({"rows": [{
+            "deck": "d", "dofs": 66, "boxes": 24, "modes": 8, "nastran95_s": 2.0, "wingdiv_s": 0.5,
+            "nastran95_flutter": 6024.2, "wingdiv_flutter": 6027.6, "extra": 1}]}))
+        .expect("yardsticks");
+        let md = flutter_text(Some(&row), Some(&yard));
+        assert!(md.contains("| - | - | 3.00 | - | 4.00 | - | 12.00 |"), "{md}");
+        assert!(
+            md.contains("target (30 s) met") && md.contains("| 4.0 | 6024.2 | 6027.6 |"),
+            "{md}"
+        );
+        row.total_s = 45.0;
+        assert!(flutter_text(Some(&row), None).contains("missed by 1.5x"));
+        row.dofs = 1500;
+        assert!(flutter_text(Some(&row), None).contains("no verdict"));
+        assert!(flutter_text(None, None).contains("--only flutter"));
     }
 
     /// Counts read as a reader of English expects them.

@@ -14,6 +14,7 @@ mod bench;
 mod deck;
 mod divergence;
 mod flutter;
+mod optimize;
 mod print;
 mod replay;
 mod study;
@@ -54,6 +55,9 @@ enum Command {
     /// Flutter of a deck (SOL 145 FMETHOD): PK, PKNL, K or KE on the natural modes and the
     /// doublet lattice; the V-g-f rows of each mode and the flutter and divergence crossings.
     Flutter(flutter::FlutterArgs),
+    /// The layup that maximises the divergence speed (the study file's [optimize] table):
+    /// SLSQP with the analytic sensitivities; optimum.json, history.csv, convergence figures.
+    Optimize(optimize::OptimizeArgs),
     /// Rebuild a study's tables, figures and report from its MCAP recording (study.mcap).
     Replay(replay::ReplayArgs),
     /// The cost of the pipeline on a ladder of sizes: times, peak memory, BENCHMARKS.md.
@@ -112,6 +116,7 @@ fn main() {
         Command::Divergence(a) => divergence::run(&a),
         Command::Flutter(a) => flutter::run(&a),
         Command::Study(a) => study::run(&a),
+        Command::Optimize(a) => optimize::run(&a),
         Command::Replay(a) => replay::run(&a),
         Command::Bench(a) => bench::run(&a),
     };

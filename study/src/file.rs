@@ -81,6 +81,8 @@ pub struct StudyFile {
     pub aero_settings: BTreeMap<String, Spanned<Value>>,
     /// Flutter of every case (with `[output] flutter = true`; see [`crate::flutter_file`]).
     pub flutter: Option<Spanned<crate::flutter_file::FlutterTable>>,
+    /// The layup optimisation of `wingdiv optimize` (see [`crate::optimize`]).
+    pub optimize: Option<Spanned<crate::optimize::OptimizeTable>>,
     /// Case groups.
     pub cases: Vec<Spanned<CaseGroup>>,
 }

@@ -22,6 +22,7 @@ pub mod file;
 pub mod flutter;
 pub mod flutter_file;
 pub mod jobs;
+pub mod optimize;
 pub mod resume;
 mod runner;
 pub mod sensitivity;
@@ -116,6 +117,8 @@ pub struct Study {
     pub flutter: Option<flutter_file::StudyFlutter>,
     /// Parameters of the divergence sensitivities (`[output] sensitivities`).
     pub sensitivities: Vec<String>,
+    /// The layup optimisation of `wingdiv optimize` (`[optimize]`).
+    pub optimize: Option<optimize::Optimize>,
     /// Pascals per model pressure unit.
     pub pa_per_pressure: f64,
     /// Density in slug/ft³.
@@ -236,6 +239,13 @@ impl Study {
             }
             None
         };
+        let optimize = f.optimize.as_ref().and_then(|t| {
+            optimize::Optimize::parse(
+                t.get_ref(),
+                file::speed_unit_fts(f.flight.speed_unit.get_ref()).unwrap_or(1.0),
+                &mut problems,
+            )
+        });
         let src_at = f.model.source.span().start;
         let source = match f.model.source.get_ref().as_str() {
             "thesis" => parse_table(&f.model.thesis, "thesis", src_at, &mut problems)
@@ -407,6 +417,7 @@ impl Study {
             export_bdf: f.output.export_bdf,
             flutter,
             sensitivities: f.output.sensitivities.get_ref().clone(),
+            optimize,
             pa_per_pressure: pa,
             density_slug_ft3: f.flight.density.get_ref()
                 * file::density_unit_slugft3(f.flight.density_unit.get_ref()).unwrap_or(1.0),
@@ -452,6 +463,7 @@ impl Study {
         if !self.sensitivities.is_empty() {
             h.write(format!("\nsensitivities {:?}", self.sensitivities).as_bytes());
         }
+
         if let Some(f) = &self.flutter {
             h.write(format!("\nflutter {}", f.fingerprint_text()).as_bytes());
         }

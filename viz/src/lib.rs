@@ -14,6 +14,7 @@
 //! file is either whole or absent, also when a run is interrupted.
 
 pub mod bench_plot;
+pub mod convergence;
 pub mod flutter_plot;
 pub mod mcap_sink;
 pub mod plots;

@@ -417,3 +417,71 @@ fn closed_stdout_is_not_a_panic() {
     assert!(matches!(status.code(), Some(0 | 141)), "{status:?}: {err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// `wingdiv optimize`: optimum.json, history.csv and a convergence figure per case; the best
+/// design's U_D in optimum.json equals a study run at that design (the optimiser reports what
+/// the analysis gives); a study file without `[optimize]` is refused with its name.
+#[test]
+fn optimize_writes_its_outputs() {
+    let dir = crate::scratch("optimize");
+    let example = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/optimize_fiber.toml");
+    let text = std::fs::read_to_string(&example).expect("example");
+    let text = text
+        .replace("layup = [\"case1\", \"case2\"]", "layup = \"case2\"")
+        .replace("sweep_deg = [0, 15, 25, 35, 45]", "sweep_deg = 35");
+    let file = dir.join("o.toml");
+    std::fs::write(&file, &text).expect("write");
+    let out = dir.join("out");
+    let (code, stdout, stderr) = crate::wingdiv(&[
+        "optimize",
+        file.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("case2-L35") && stdout.contains("fiber_deg"), "{stdout}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("optimum.json")).expect("optimum.json")).expect("json");
+    let case = &v["cases"][0];
+    let best = &case["runs"][case["best"].as_u64().expect("best") as usize];
+    let theta = best["x"][0].as_f64().expect("x");
+    let u = best["speed_fts"].as_f64().expect("U_D");
+    assert_eq!(case["runs"].as_array().map(Vec::len), Some(3));
+    let history = std::fs::read_to_string(out.join("history.csv")).expect("history.csv");
+    assert!(history.lines().count() > 3, "{history}");
+    assert!(out.join("convergence_0.png").is_file() && out.join("convergence_0.svg").is_file());
+    // The same design as a study case.
+    let check = text
+        .replace("fiber_deg = 0\n", &format!("fiber_deg = {theta:?}\n"))
+        .replace(
+            "dir = \"wingdiv-out-optimize\"",
+            &format!("dir = {:?}", dir.join("check").display().to_string()),
+        );
+    let cfile = dir.join("c.toml");
+    std::fs::write(&cfile, check).expect("write");
+    let (code, _, stderr) = crate::wingdiv(&["study", cfile.to_str().expect("utf-8")]);
+    assert_eq!(code, 0, "{stderr}");
+    let csv = std::fs::read_to_string(dir.join("check/results.csv")).expect("results.csv");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let row: Vec<&str> = csv.lines().nth(1).expect("row").split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).unwrap_or_else(|| panic!("no {n}"));
+    let u_study: f64 = row[col("speed_fts")].parse().expect("speed");
+    assert!((u_study / u - 1.0).abs() < 1e-12, "optimum {u}, study {u_study}");
+    // At the maximum the sensitivity vanishes (SLSQP's ftol 1e-8).
+    let dq: f64 = row[col("dq_psi_d_fiber_deg")].parse().expect("dq");
+    let q: f64 = row[col("q_psi")].parse().expect("q");
+    assert!(dq.abs() < 1e-4 * q, "dq/dθ = {dq} psi/deg at q = {q}");
+    // Without [optimize]
+    let plain = dir.join("p.toml");
+    std::fs::write(
+        &plain,
+        text.split("[optimize]").next().expect("head").to_string() + "[[cases]]\nlayup = \"case1\"\n",
+    )
+    .expect("write");
+    let (code, _, stderr) = crate::wingdiv(&["optimize", plain.to_str().expect("utf-8")]);
+    assert_ne!(code, 0);
+    assert!(
+        stderr.contains("p.toml") && stderr.contains("no [optimize] table"),
+        "{stderr}"
+    );
+}

@@ -48,6 +48,7 @@ mod macneal_harder_straight_cantilever;
 mod macneal_harder_twisted_beam;
 mod mode_box_forces;
 mod natural_modes_study;
+mod optimize_fiber;
 mod pynastran_deck;
 mod real_decks_beams;
 mod real_decks_core;

@@ -1,0 +1,95 @@
+//! `wingdiv optimize FILE.toml [--out DIR]`: the study file's `[optimize]` table run by SLSQP
+//! with the analytic divergence sensitivities (`wingdiv_study::optimize`); writes
+//! `optimum.json`, `history.csv` and one convergence figure per case.
+
+use anyhow::{Context, Result};
+use std::path::PathBuf;
+use wingdiv_study::Study;
+use wingdiv_study::optimize::{history_csv, optimize};
+use wingdiv_viz::convergence::{ConvergenceRun, write_convergence};
+
+/// `wingdiv optimize` arguments.
+#[derive(clap::Args, Debug, Clone)]
+pub struct OptimizeArgs {
+    /// The study file, with an `[optimize]` table.
+    pub file: PathBuf,
+    /// Output directory (default: the study's [output] dir).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Run the optimisation and write its outputs.
+pub fn run(a: &OptimizeArgs) -> Result<()> {
+    let study = Study::read(&a.file)?;
+    let out = a.out.clone().unwrap_or_else(|| study.output_dir());
+    std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
+    let report =
+        optimize(&study, &mut |l| eprintln!("{l}")).map_err(|e| anyhow::anyhow!("{}: {e}", a.file.display()))?;
+    let json = serde_json::to_string_pretty(&report)? + "\n";
+    let mut written = Vec::new();
+    let path = out.join("optimum.json");
+    wingdiv_core::fsio::write_atomic(&path, json.as_bytes())?;
+    written.push(path);
+    let path = out.join("history.csv");
+    wingdiv_core::fsio::write_atomic(&path, history_csv(&report).as_bytes())?;
+    written.push(path);
+    for (i, c) in report.cases.iter().enumerate() {
+        if c.runs.is_empty() {
+            continue;
+        }
+        let runs: Vec<ConvergenceRun> = c
+            .runs
+            .iter()
+            .map(|r| ConvergenceRun {
+                label: format!("from {:?}", r.start),
+                points: r
+                    .history
+                    .iter()
+                    .map(|e| (e.evaluation as f64, e.capped_speed_fts))
+                    .collect(),
+            })
+            .collect();
+        // The speed limit as a line only where the runs come near it (else it squashes them).
+        let top = runs
+            .iter()
+            .flat_map(|r| r.points.iter().map(|p| p.1))
+            .fold(0.0, f64::max);
+        let limit = report.speed_limit_fts;
+        let near = top >= limit / 3.0;
+        written.extend(
+            write_convergence(
+                &out,
+                &format!("convergence_{i}"),
+                &format!("SLSQP convergence: {}", c.case),
+                &format!(
+                    "variables {}; U_D capped at the speed limit, {limit:.0} ft/s{}",
+                    c.variables.join(", "),
+                    if near { " (line)" } else { "" }
+                ),
+                "min(U_D, U_limit) (ft/s)",
+                &runs,
+                near.then_some(limit),
+            )
+            .map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?,
+        );
+    }
+    for c in &report.cases {
+        match c.best.and_then(|b| c.runs.get(b)) {
+            Some(r) => println!(
+                "{}: {} = {:?} deg, U_D {}{}",
+                c.case,
+                c.variables.join(", "),
+                r.x.iter().map(|v| (v * 1e3).round() / 1e3).collect::<Vec<_>>(),
+                r.speed_fts.map_or("none".to_string(), |u| format!("{u:.1} ft/s")),
+                if r.divergence_eliminated {
+                    format!(" (divergence eliminated up to {:.0} ft/s)", report.speed_limit_fts)
+                } else {
+                    String::new()
+                }
+            ),
+            None => println!("{}: {}", c.case, c.error.as_deref().unwrap_or("no run succeeded")),
+        }
+    }
+    eprintln!("wrote {} files to {}", written.len(), out.display());
+    Ok(())
+}

@@ -1,0 +1,613 @@
+//! `wingdiv optimize`: the layup that maximises the divergence speed, by SLSQP with the
+//! analytic sensitivities ([`crate::sensitivity`]), from several starting points.
+//!
+//! ```toml
+//! [optimize]
+//! variables = ["fiber_deg"]     # or ply angles ["ply1_deg", "ply2_deg", ...] (not both)
+//! lower = -90.0                 # deg: one bound for every variable, or one per variable
+//! upper = 90.0
+//! starts = [0, 30, 60]          # one variable: values; several: a list of lists
+//! speed_limit = 2500.0          # the study's speed unit: U_D above it (or no divergence at
+//!                               # all) counts as "divergence eliminated up to the limit"
+//! max_evaluations = 80          # per start
+//! tolerance = 1e-8              # relative change of the objective that stops a run
+//! ```
+//! Every case of the study's `[[cases]]` is optimised on its own (a composite layup of the
+//! generated wing: its fiber angle, or its plies' angles with the rest of its layup fixed).
+//!
+//! ```text
+//!   objective  maximise min(U_D, U_limit) / U_limit     (U_D = sqrt(2 q_D / rho))
+//!   gradient   dU_D/dz = U_D / (2 q_D) dq_D/dz, dq_D/dz by the adjoint; 0 where capped
+//!   optimiser  SLSQP (Kraft 1988; the `slsqp` crate, a pure-Rust port of NLopt's): the
+//!              sequential quadratic programming method of scipy's and OpenMDAO's default
+//!              drivers, with bounds and (later) constraints, and gradients supplied
+//!   KKT        the projected gradient (components pushing out of an active bound dropped)
+//! ```
+//! A run whose root has no derivative (repeated, or CQUAD4 skins) stops with that note.
+
+use crate::expand::{CaseSpec, Layup};
+use crate::sensitivity::Param;
+use crate::values::{Located, located, numbers};
+use crate::{Study, run_case};
+use serde::{Deserialize, Serialize};
+use toml::{Spanned, Value};
+use wingdiv_core::error::ErrorClass;
+
+/// `[optimize]`, as written.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizeTable {
+    /// Design variables (sensitivity parameters).
+    pub variables: Spanned<Vec<String>>,
+    /// Lower bounds (deg).
+    pub lower: Option<Spanned<Value>>,
+    /// Upper bounds (deg).
+    pub upper: Option<Spanned<Value>>,
+    /// Starting points.
+    pub starts: Option<Spanned<Value>>,
+    /// The speed limit (study speed unit).
+    pub speed_limit: Spanned<f64>,
+    /// Objective evaluations per start.
+    pub max_evaluations: Option<Spanned<i64>>,
+    /// Relative objective change that stops a run.
+    pub tolerance: Option<Spanned<f64>>,
+    /// The objective (only `divergence` for now).
+    pub objective: Option<Spanned<String>>,
+}
+
+/// The optimisation request, checked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Optimize {
+    /// Variable names, as in `[output] sensitivities`.
+    pub variables: Vec<String>,
+    /// Lower bounds (deg).
+    pub lower: Vec<f64>,
+    /// Upper bounds (deg).
+    pub upper: Vec<f64>,
+    /// Starting points (`None`: the case's own angles).
+    pub starts: Option<Vec<Vec<f64>>>,
+    /// The speed limit (ft/s).
+    pub speed_limit_fts: f64,
+    /// Evaluations per start.
+    pub max_evaluations: usize,
+    /// Relative objective change that stops a run.
+    pub tolerance: f64,
+}
+
+impl Optimize {
+    /// Check `[optimize]`; problems are pushed with their positions.
+    pub fn parse(t: &OptimizeTable, fts_per_speed: f64, problems: &mut Vec<Located>) -> Option<Optimize> {
+        let n0 = problems.len();
+        let names = t.variables.get_ref();
+        let at = t.variables.span().start;
+        if names.is_empty() {
+            problems.push(located(
+                at,
+                ErrorClass::Missing,
+                "[optimize] variables: give at least one",
+            ));
+        }
+        let params: Vec<Option<Param>> = names.iter().map(|n| Param::parse(n)).collect();
+        for (n, p) in names.iter().zip(&params) {
+            if p.is_none() {
+                problems.push(located(
+                    at,
+                    ErrorClass::Range,
+                    format!("[optimize] variables: '{n}' is not a design variable; expected fiber_deg or ply<k>_deg"),
+                ));
+            }
+        }
+        if params.contains(&Some(Param::FiberDeg)) && names.len() > 1 {
+            problems.push(located(
+                at,
+                ErrorClass::Range,
+                "[optimize] variables: fiber_deg moves the plies that follow it; optimise either it alone or ply angles",
+            ));
+        }
+        let mut sorted = names.clone();
+        sorted.sort();
+        sorted.dedup();
+        if sorted.len() != names.len() {
+            problems.push(located(
+                at,
+                ErrorClass::Range,
+                "[optimize] variables: a variable is listed twice",
+            ));
+        }
+        let n = names.len().max(1);
+        let bound = |key: &str, v: &Option<Spanned<Value>>, default: f64, problems: &mut Vec<Located>| -> Vec<f64> {
+            let Some(v) = v else {
+                return vec![default; n];
+            };
+            match numbers(&format!("[optimize] {key}"), v) {
+                Ok(x) if x.len() == 1 => vec![x[0]; n],
+                Ok(x) if x.len() == n => x,
+                Ok(x) => {
+                    problems.push(located(
+                        v.span().start,
+                        ErrorClass::Range,
+                        format!(
+                            "[optimize] {key}: {} values for {n} variables; give one or one per variable",
+                            x.len()
+                        ),
+                    ));
+                    vec![default; n]
+                }
+                Err(e) => {
+                    problems.push(e);
+                    vec![default; n]
+                }
+            }
+        };
+        let lower = bound("lower", &t.lower, -90.0, problems);
+        let upper = bound("upper", &t.upper, 90.0, problems);
+        if lower
+            .iter()
+            .zip(&upper)
+            .any(|(l, u)| !(l.is_finite() && u.is_finite() && l < u))
+        {
+            problems.push(located(
+                t.lower.as_ref().map_or(at, |v| v.span().start),
+                ErrorClass::Range,
+                format!("[optimize] lower {lower:?} and upper {upper:?}: expected finite bounds with lower < upper"),
+            ));
+        }
+        let starts = match &t.starts {
+            None => None,
+            Some(v) => {
+                let lists: Result<Vec<Vec<f64>>, Located> = match v.get_ref() {
+                    Value::Array(a) if a.iter().all(|x| x.is_array()) => a
+                        .iter()
+                        .map(|x| numbers("[optimize] starts", &Spanned::new(v.span(), x.clone())))
+                        .collect(),
+                    _ => numbers("[optimize] starts", v).map(|x| x.into_iter().map(|s| vec![s]).collect()),
+                };
+                match lists {
+                    Err(e) => {
+                        problems.push(e);
+                        None
+                    }
+                    Ok(l) => {
+                        if l.is_empty() || l.iter().any(|s| s.len() != n) {
+                            problems.push(located(
+                                v.span().start,
+                                ErrorClass::Range,
+                                format!("[optimize] starts: each starting point needs {n} values (one per variable)"),
+                            ));
+                        } else if l.iter().any(|s| {
+                            s.iter()
+                                .zip(lower.iter().zip(&upper))
+                                .any(|(x, (lo, hi))| x < lo || x > hi)
+                        }) {
+                            problems.push(located(
+                                v.span().start,
+                                ErrorClass::Range,
+                                "[optimize] starts: a starting point lies outside the bounds",
+                            ));
+                        }
+                        Some(l)
+                    }
+                }
+            }
+        };
+        let limit = *t.speed_limit.get_ref();
+        if !(limit.is_finite() && limit > 0.0) {
+            problems.push(located(
+                t.speed_limit.span().start,
+                ErrorClass::Range,
+                format!("[optimize] speed_limit = {limit}: expected a positive speed"),
+            ));
+        }
+        let max_evaluations = match &t.max_evaluations {
+            None => 80,
+            Some(m) if (2..=10_000).contains(m.get_ref()) => *m.get_ref() as usize,
+            Some(m) => {
+                problems.push(located(
+                    m.span().start,
+                    ErrorClass::Range,
+                    format!("[optimize] max_evaluations = {}: expected 2 to 10000", m.get_ref()),
+                ));
+                80
+            }
+        };
+        let tolerance = match &t.tolerance {
+            None => 1e-8,
+            Some(x) if x.get_ref().is_finite() && *x.get_ref() > 0.0 && *x.get_ref() < 1.0 => *x.get_ref(),
+            Some(x) => {
+                problems.push(located(
+                    x.span().start,
+                    ErrorClass::Range,
+                    format!("[optimize] tolerance = {}: expected 0 < tolerance < 1", x.get_ref()),
+                ));
+                1e-8
+            }
+        };
+        if let Some(o) = &t.objective
+            && o.get_ref() != "divergence"
+        {
+            problems.push(located(
+                o.span().start,
+                ErrorClass::Unsupported,
+                format!(
+                    "[optimize] objective = \"{}\": only \"divergence\" (maximise U_D) is implemented; flutter \
+                     sensitivities are not yet",
+                    o.get_ref()
+                ),
+            ));
+        }
+        (problems.len() == n0).then(|| Optimize {
+            variables: names.clone(),
+            lower,
+            upper,
+            starts,
+            speed_limit_fts: limit * fts_per_speed,
+            max_evaluations,
+            tolerance,
+        })
+    }
+}
+
+/// One evaluation of a run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Evaluation {
+    /// Evaluation number in its run (1-based).
+    pub evaluation: usize,
+    /// The design (deg).
+    pub x: Vec<f64>,
+    /// q_D (psi), `None` where the wing does not diverge.
+    pub q_psi: Option<f64>,
+    /// U_D (ft/s), `None` where the wing does not diverge.
+    pub speed_fts: Option<f64>,
+    /// min(U_D, U_limit) (ft/s).
+    pub capped_speed_fts: f64,
+    /// d capped U_D / dx (ft/s per deg).
+    pub gradient: Vec<f64>,
+}
+
+/// One start's run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Run {
+    /// The starting point (deg).
+    pub start: Vec<f64>,
+    /// How SLSQP ended (`Success`, `FtolReached`, `MaxEvalReached`, ... or a failure).
+    pub status: String,
+    /// The design reached (deg).
+    pub x: Vec<f64>,
+    /// U_D there (ft/s; `None`: no divergence at all).
+    pub speed_fts: Option<f64>,
+    /// q_D there (psi).
+    pub q_psi: Option<f64>,
+    /// min(U_D, U_limit) there (ft/s).
+    pub capped_speed_fts: f64,
+    /// Whether U_D there is at or above the speed limit (or the wing does not diverge).
+    pub divergence_eliminated: bool,
+    /// The projected gradient's norm there (ft/s per deg): 0 at a KKT point.
+    pub projected_gradient_norm: f64,
+    /// Objective evaluations.
+    pub evaluations: usize,
+    /// Why the run stopped early, if it did (an evaluation that failed, no derivative).
+    pub error: Option<String>,
+    /// Every evaluation.
+    #[serde(skip)]
+    pub history: Vec<Evaluation>,
+}
+
+/// One case's optimisation.
+#[derive(Debug, Clone, Serialize)]
+pub struct CaseOptimum {
+    /// The case (as in the study).
+    pub case: String,
+    /// The variables.
+    pub variables: Vec<String>,
+    /// The best run (highest capped U_D), if any ran.
+    pub best: Option<usize>,
+    /// Every start's run.
+    pub runs: Vec<Run>,
+    /// Why the case could not be optimised, if so.
+    pub error: Option<String>,
+}
+
+/// The whole optimisation (optimum.json).
+#[derive(Debug, Clone, Serialize)]
+pub struct OptimizeReport {
+    /// The study's name.
+    pub study: String,
+    /// The optimiser.
+    pub optimizer: String,
+    /// The speed limit (ft/s).
+    pub speed_limit_fts: f64,
+    /// Lower bounds (deg).
+    pub lower: Vec<f64>,
+    /// Upper bounds (deg).
+    pub upper: Vec<f64>,
+    /// Per case.
+    pub cases: Vec<CaseOptimum>,
+}
+
+/// The case at design `x`.
+fn design(c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<CaseSpec, String> {
+    let mut d = c.clone();
+    if vars == [Param::FiberDeg] {
+        d.fiber_deg = Some(x[0]);
+        return Ok(d);
+    }
+    let mut angles = c
+        .layup
+        .angles(c.fiber_deg.unwrap_or(0.0))
+        .ok_or("the case has no plies to optimise (aluminum skins)")?;
+    for (p, v) in vars.iter().zip(x) {
+        match p {
+            Param::PlyDeg(k) if *k < angles.len() => angles[*k] = *v,
+            Param::PlyDeg(k) => return Err(format!("ply{}_deg: the layup has {} plies", k + 1, angles.len())),
+            Param::FiberDeg => return Err("fiber_deg with ply angles".into()),
+        }
+    }
+    d.layup = Layup::Plies(angles.into_iter().map(crate::values::Ply::Fixed).collect());
+    Ok(d)
+}
+
+/// Evaluate the capped U_D and its gradient at `x`.
+fn evaluate(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, x: &[f64]) -> Result<Evaluation, String> {
+    let d = design(c, vars, x)?;
+    let r = run_case(study, &d);
+    if let Some(e) = r.error {
+        return Err(e);
+    }
+    let limit = o.speed_limit_fts;
+    let (capped, gradient) = match (r.q_psi, r.speed_fts) {
+        (Some(q), Some(u)) if u < limit => {
+            let mut g = Vec::with_capacity(vars.len());
+            for name in &o.variables {
+                let dq = r
+                    .sensitivities
+                    .get(&Param::column(name))
+                    .copied()
+                    .flatten()
+                    .ok_or_else(|| {
+                        r.sensitivity_note
+                            .clone()
+                            .unwrap_or_else(|| format!("no sensitivity {name} for {}", c.label))
+                    })?;
+                // U = sqrt(2 q / rho): dU/dx = U / (2 q) dq/dx
+                g.push(u / (2.0 * q) * dq);
+            }
+            (u, g)
+        }
+        _ => (limit, vec![0.0; vars.len()]),
+    };
+    Ok(Evaluation {
+        evaluation: 0,
+        x: x.to_vec(),
+        q_psi: r.q_psi,
+        speed_fts: r.speed_fts,
+        capped_speed_fts: capped,
+        gradient,
+    })
+}
+
+/// The projected gradient's norm of a maximisation at `x` in the box [lo, hi].
+fn projected_gradient(x: &[f64], g: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+    x.iter()
+        .zip(g)
+        .zip(lo.iter().zip(hi))
+        .map(|((x, g), (l, h))| {
+            let tol = 1e-7 * (h - l);
+            // ascent: a positive component at the upper bound, or a negative one at the lower
+            if (*g > 0.0 && *x >= h - tol) || (*g < 0.0 && *x <= l + tol) {
+                0.0
+            } else {
+                g * g
+            }
+        })
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// One run of SLSQP from `start`.
+fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[f64]) -> Run {
+    struct Data<'a> {
+        study: &'a Study,
+        c: &'a CaseSpec,
+        vars: &'a [Param],
+        o: &'a Optimize,
+        history: Vec<Evaluation>,
+        error: Option<String>,
+    }
+    let objective = |x: &[f64], gradient: Option<&mut [f64]>, d: &mut Data<'_>| -> f64 {
+        if d.error.is_some() {
+            if let Some(g) = gradient {
+                g.iter_mut().for_each(|v| *v = 0.0);
+            }
+            return 0.0;
+        }
+        match evaluate(d.study, d.c, d.vars, d.o, x) {
+            Ok(mut e) => {
+                e.evaluation = d.history.len() + 1;
+                let limit = d.o.speed_limit_fts;
+                let f = -e.capped_speed_fts / limit;
+                if let Some(g) = gradient {
+                    for (gi, ei) in g.iter_mut().zip(&e.gradient) {
+                        *gi = -ei / limit;
+                    }
+                }
+                d.history.push(e);
+                f
+            }
+            Err(msg) => {
+                d.error = Some(msg);
+                if let Some(g) = gradient {
+                    g.iter_mut().for_each(|v| *v = 0.0);
+                }
+                0.0
+            }
+        }
+    };
+    let bounds: Vec<(f64, f64)> = o.lower.iter().copied().zip(o.upper.iter().copied()).collect();
+    let mut data = Data {
+        study,
+        c,
+        vars,
+        o,
+        history: Vec::new(),
+        error: None,
+    };
+    let tols = slsqp::StopTols {
+        ftol_rel: o.tolerance,
+        ..Default::default()
+    };
+    // The crate clones the user data into each function it calls: hand it a shared reference
+    // to a RefCell, so that every call records into the one history.
+    let cell = std::cell::RefCell::new(&mut data);
+    let f = |x: &[f64], g: Option<&mut [f64]>, d: &mut &std::cell::RefCell<&mut Data<'_>>| -> f64 {
+        let mut guard = d.borrow_mut();
+        objective(x, g, &mut guard)
+    };
+    let cons: Vec<&dyn slsqp::Func<&std::cell::RefCell<&mut Data<'_>>>> = Vec::new();
+    let outcome = slsqp::minimize(f, start, &bounds, &cons, &cell, o.max_evaluations, Some(tols));
+    let _ = cell.into_inner();
+    let (status, x) = match outcome {
+        Ok((s, x, _)) => (format!("{s:?}"), x),
+        Err((s, x, _)) => (format!("{s:?}"), x),
+    };
+    // The design reached, evaluated once more for its numbers and its KKT check.
+    let last = evaluate(study, c, vars, o, &x);
+    let (speed, q, capped, pg) = match &last {
+        Ok(e) => (
+            e.speed_fts,
+            e.q_psi,
+            e.capped_speed_fts,
+            projected_gradient(&x, &e.gradient, &o.lower, &o.upper),
+        ),
+        Err(_) => (None, None, 0.0, f64::NAN),
+    };
+    let error = data.error.clone().or_else(|| last.err());
+    Run {
+        start: start.to_vec(),
+        status,
+        divergence_eliminated: error.is_none() && capped >= o.speed_limit_fts,
+        x,
+        speed_fts: speed,
+        q_psi: q,
+        capped_speed_fts: capped,
+        projected_gradient_norm: pg,
+        evaluations: data.history.len(),
+        error,
+        history: data.history,
+    }
+}
+
+/// Optimise every case of `study` (its `[optimize]` table); `log` gets a line per run.
+pub fn optimize(study: &Study, log: &mut dyn FnMut(&str)) -> Result<OptimizeReport, String> {
+    let o = study
+        .optimize
+        .as_ref()
+        .ok_or("the study file has no [optimize] table")?;
+    let vars: Vec<Param> = o.variables.iter().filter_map(|n| Param::parse(n)).collect();
+    // The study as evaluated: the sensitivities of the variables, nothing else.
+    let mut s = study.clone();
+    s.sensitivities = o.variables.clone();
+    s.flutter = None;
+    s.natural_modes = 0;
+    s.modes = false;
+    s.info.sinks.clear();
+    let mut cases = Vec::new();
+    for c in &study.cases {
+        let mut out = CaseOptimum {
+            case: c.label.clone(),
+            variables: o.variables.clone(),
+            best: None,
+            runs: Vec::new(),
+            error: None,
+        };
+        let own: Option<Vec<f64>> = match (vars.as_slice(), c.layup.angles(c.fiber_deg.unwrap_or(0.0))) {
+            (_, None) => None,
+            ([Param::FiberDeg], Some(_)) => c.fiber_deg.map(|t| vec![t]),
+            (v, Some(a)) => v
+                .iter()
+                .map(|p| match p {
+                    Param::PlyDeg(k) => a.get(*k).copied(),
+                    Param::FiberDeg => None,
+                })
+                .collect(),
+        };
+        let Some(own) = own.filter(|_| matches!(study.source, crate::ModelSource::Thesis(_))) else {
+            out.error = Some("no ply angles to optimise (aluminum skins, or not the generated wing)".into());
+            log(&format!("{}: {}", c.label, out.error.as_deref().unwrap_or("")));
+            cases.push(out);
+            continue;
+        };
+        let starts = o.starts.clone().unwrap_or_else(|| {
+            vec![
+                own.iter()
+                    .zip(o.lower.iter().zip(&o.upper))
+                    .map(|(x, (l, h))| x.clamp(*l, *h))
+                    .collect(),
+            ]
+        });
+        for st in &starts {
+            let r = run_from(&s, c, &vars, o, st);
+            log(&format!(
+                "{} from {:?}: {} after {} evaluations, x = {:?}, U_D = {}{}",
+                c.label,
+                st,
+                r.status,
+                r.evaluations,
+                r.x.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>(),
+                r.speed_fts.map_or("none".into(), |u| format!("{u:.2} ft/s")),
+                r.error.as_ref().map_or(String::new(), |e| format!(" ({e})")),
+            ));
+            out.runs.push(r);
+        }
+        out.best = out
+            .runs
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.error.is_none())
+            .max_by(|a, b| {
+                a.1.capped_speed_fts
+                    .total_cmp(&b.1.capped_speed_fts)
+                    .then(b.0.cmp(&a.0))
+            })
+            .map(|(i, _)| i);
+        cases.push(out);
+    }
+    Ok(OptimizeReport {
+        study: study.info.name.clone(),
+        optimizer: "SLSQP (slsqp crate 1.0, Kraft 1988 via NLopt), analytic adjoint gradients".into(),
+        speed_limit_fts: o.speed_limit_fts,
+        lower: o.lower.clone(),
+        upper: o.upper.clone(),
+        cases,
+    })
+}
+
+/// history.csv: every evaluation of every run.
+pub fn history_csv(r: &OptimizeReport) -> String {
+    let n = r.cases.iter().map(|c| c.variables.len()).max().unwrap_or(0);
+    let names: Vec<String> = r.cases.first().map(|c| c.variables.clone()).unwrap_or_default();
+    let mut out = String::from("case,start,evaluation");
+    for k in 0..n {
+        out.push(',');
+        out.push_str(names.get(k).map_or("x", String::as_str));
+    }
+    out.push_str(",q_psi,speed_fts,capped_speed_fts,gradient_norm\n");
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
+    for c in &r.cases {
+        for (s, run) in c.runs.iter().enumerate() {
+            for e in &run.history {
+                out.push_str(&format!("{},{},{}", c.case, s + 1, e.evaluation));
+                for x in &e.x {
+                    out.push_str(&format!(",{x}"));
+                }
+                let g = e.gradient.iter().map(|g| g * g).sum::<f64>().sqrt();
+                out.push_str(&format!(
+                    ",{},{},{},{g}\n",
+                    opt(e.q_psi),
+                    opt(e.speed_fts),
+                    e.capped_speed_fts
+                ));
+            }
+        }
+    }
+    out
+}

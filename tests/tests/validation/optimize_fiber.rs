@@ -1,0 +1,121 @@
+//! The layup optimiser (issue 17): `wingdiv_study::optimize` (SLSQP with the analytic
+//! divergence sensitivities) on `examples/optimize_fiber.toml`, against the thesis' own answer,
+//! its 5-degree grid of fiber angles.
+//!
+//! Reference: the same cases run at θ = 0, 5, ..., 50 deg (the built-in study's grid); the
+//! optimum over the same range must be at least the grid's best (a continuous optimum is never
+//! below a grid point; tolerance 1e-9 relative, round-off), and lie within one grid step of the
+//! best grid point or beat it. At the optimum the projected gradient of U_D is below 1e-3
+//! ft/s per degree (SLSQP's ftol 1e-8 on U_D ~ 1e4 ft/s leaves less), unless the speed limit
+//! caps it. Cases: 15 and 35 deg forward sweep, cases 1 and 2.
+
+use std::path::Path;
+use wingdiv_elements as _;
+use wingdiv_plugins as _;
+use wingdiv_study::optimize::optimize;
+use wingdiv_study::{RunOptions, Study, run};
+
+fn example() -> (String, Study) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/optimize_fiber.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let text = text.replace("sweep_deg = [0, 15, 25, 35, 45]", "sweep_deg = [15, 35]");
+    let s = Study::parse(&text, "optimize_fiber.toml", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    (text, s)
+}
+
+#[test]
+fn fiber_optimum_is_at_least_the_best_of_the_thesis_grid() {
+    let (text, study) = example();
+    assert_eq!(study.cases.len(), 4);
+    let report = optimize(&study, &mut |l| eprintln!("{l}")).unwrap_or_else(|e| panic!("{e}"));
+    let limit = report.speed_limit_fts;
+    // The grid: the same cases at every 5 degrees.
+    let grid_text = text
+        .replace("fiber_deg = 0\n", "fiber_deg = { from = 0, to = 50, step = 5 }\n")
+        .replace("sensitivities = [\"fiber_deg\"]", "sensitivities = []");
+    let grid = Study::parse(&grid_text, "grid.toml", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let rows = run(&grid, &RunOptions::default(), &mut ()).results;
+    for (c, spec) in report.cases.iter().zip(&study.cases) {
+        let best = c
+            .best
+            .and_then(|b| c.runs.get(b))
+            .unwrap_or_else(|| panic!("{}: {:?}", c.case, c.error));
+        let grid_best = rows
+            .iter()
+            .filter(|r| r.layup == spec.layup.kinds().1 && r.sweep_deg == spec.sweep_deg)
+            .map(|r| (r.fiber_deg.unwrap_or(0.0), r.speed_fts.unwrap_or(limit).min(limit)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .expect("grid rows");
+        eprintln!(
+            "{}: optimum θ = {:.4} deg, U_D {:.3} ft/s ({} evaluations, |P grad| {:.1e}); grid best θ = {} deg, {:.3} ft/s",
+            c.case,
+            best.x[0],
+            best.capped_speed_fts,
+            best.evaluations,
+            best.projected_gradient_norm,
+            grid_best.0,
+            grid_best.1
+        );
+        assert!((0.0..=50.0).contains(&best.x[0]), "{}: outside the bounds", c.case);
+        assert!(
+            best.capped_speed_fts >= grid_best.1 * (1.0 - 1e-9),
+            "{}: optimum {} below the grid's {}",
+            c.case,
+            best.capped_speed_fts,
+            grid_best.1
+        );
+        if !best.divergence_eliminated {
+            assert!(
+                best.projected_gradient_norm < 1e-3,
+                "{}: projected gradient {}",
+                c.case,
+                best.projected_gradient_norm
+            );
+        }
+        assert!(
+            best.evaluations >= 1 && best.error.is_none(),
+            "{}: {:?}",
+            c.case,
+            best.error
+        );
+    }
+    // history.csv: one row per evaluation of every run.
+    let csv = wingdiv_study::optimize::history_csv(&report);
+    let n: usize = report.cases.iter().flat_map(|c| &c.runs).map(|r| r.evaluations).sum();
+    assert_eq!(csv.lines().count(), n + 1, "{csv}");
+    assert!(csv.starts_with("case,start,evaluation,fiber_deg,q_psi,speed_fts,capped_speed_fts,gradient_norm\n"));
+}
+
+#[test]
+fn optimize_table_errors_name_their_line() {
+    let (text, _) = example();
+    let parse = |t: &str| {
+        Study::parse(t, "o.toml", Path::new("."))
+            .expect_err("refused")
+            .to_string()
+    };
+    let line_of = |t: &str, key: &str| t[..t.find(key).expect("key")].matches('\n').count() + 1;
+    let bad = text.replace(
+        "variables = [\"fiber_deg\"]",
+        "variables = [\"fiber_deg\", \"ply2_deg\"]",
+    );
+    let e = parse(&bad);
+    assert!(
+        e.contains(&format!("line {}", line_of(&bad, "variables"))) && e.contains("either it alone"),
+        "{e}"
+    );
+    let bad = text.replace("starts = [0, 25, 50]", "starts = [0, 25, 60]");
+    assert!(parse(&bad).contains("outside the bounds"), "{}", parse(&bad));
+    let bad = text.replace("max_evaluations = 60", "max_evaluations = 60\nobjective = \"flutter\"");
+    let e = parse(&bad);
+    assert!(
+        e.contains("only \"divergence\"") && e.contains(&format!("line {}", line_of(&bad, "objective"))),
+        "{e}"
+    );
+    let bad = text.replace("variables = [\"fiber_deg\"]", "variables = [\"spar_deg\"]");
+    assert!(
+        parse(&bad).contains("'spar_deg' is not a design variable"),
+        "{}",
+        parse(&bad)
+    );
+}

@@ -1,11 +1,11 @@
 //! `wingdiv optimize FILE.toml [--out DIR]`: the study file's `[optimize]` table run by SLSQP
 //! with the analytic divergence sensitivities (`wingdiv_study::optimize`); writes
-//! `optimum.json`, `history.csv` and one convergence figure per case.
+//! `optimum.json`, `report.md`, `history.csv` and one convergence figure per case.
 
 use anyhow::{Context, Result};
 use std::path::PathBuf;
 use wingdiv_study::Study;
-use wingdiv_study::optimize::{history_csv, optimize};
+use wingdiv_study::optimize::{history_csv, optimize, report_md};
 use wingdiv_viz::convergence::{ConvergenceRun, write_convergence};
 
 /// `wingdiv optimize` arguments.
@@ -29,6 +29,9 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     let mut written = Vec::new();
     let path = out.join("optimum.json");
     wingdiv_core::fsio::write_atomic(&path, json.as_bytes())?;
+    written.push(path);
+    let path = out.join("report.md");
+    wingdiv_core::fsio::write_atomic(&path, report_md(&report, &study).as_bytes())?;
     written.push(path);
     let path = out.join("history.csv");
     wingdiv_core::fsio::write_atomic(&path, history_csv(&report).as_bytes())?;

@@ -316,8 +316,9 @@ impl OutputTable {
                     self.sensitivities.span().start,
                     ErrorClass::Range,
                     format!(
-                        "sensitivities: '{n}' is not a parameter wingdiv differentiates; expected fiber_deg or ply<k>_deg \
-                         (k = 1, 2, ...: one ply's angle)"
+                        "sensitivities: '{n}' is not a parameter wingdiv differentiates; expected fiber_deg, ply<k>_deg \
+                         (k = 1, 2, ...: one ply's angle) or a member size: {}",
+                        crate::sensitivity::DIMENSIONS.join(", ")
                     ),
                 ));
             } else if !seen.insert(n.as_str()) {

@@ -97,6 +97,16 @@ impl Optimize {
                 ));
             }
         }
+        if let Some(Some(Param::Dimension(d))) = params.iter().find(|p| matches!(p, Some(Param::Dimension(_)))) {
+            problems.push(located(
+                at,
+                ErrorClass::Unsupported,
+                format!(
+                    "[optimize] variables: {d} is a member size; sizes change the mass, and the optimiser has no mass \
+                     constraint yet: optimise ply angles (fiber_deg or ply<k>_deg)"
+                ),
+            ));
+        }
         if params.contains(&Some(Param::FiberDeg)) && names.len() > 1 {
             problems.push(located(
                 at,
@@ -339,7 +349,7 @@ fn design(c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<CaseSpec, String> {
         match p {
             Param::PlyDeg(k) if *k < angles.len() => angles[*k] = *v,
             Param::PlyDeg(k) => return Err(format!("ply{}_deg: the layup has {} plies", k + 1, angles.len())),
-            Param::FiberDeg => return Err("fiber_deg with ply angles".into()),
+            Param::FiberDeg | Param::Dimension(_) => return Err(format!("{p:?} with ply angles")),
         }
     }
     d.layup = Layup::Plies(angles.into_iter().map(crate::values::Ply::Fixed).collect());
@@ -526,7 +536,7 @@ pub fn optimize(study: &Study, log: &mut dyn FnMut(&str)) -> Result<OptimizeRepo
                 .iter()
                 .map(|p| match p {
                     Param::PlyDeg(k) => a.get(*k).copied(),
-                    Param::FiberDeg => None,
+                    Param::FiberDeg | Param::Dimension(_) => None,
                 })
                 .collect(),
         };
@@ -610,4 +620,69 @@ pub fn history_csv(r: &OptimizeReport) -> String {
         }
     }
     out
+}
+
+/// report.md of an optimisation: per case the optimum against the thesis' claim "for Λ ≥ 25°
+/// the maximum lies at θ ≈ 15-20°" (BANNERMAN.md), and every start's outcome.
+pub fn report_md(r: &OptimizeReport, study: &Study) -> String {
+    use std::fmt::Write as _;
+    let mut md = String::new();
+    let _ = writeln!(md, "# Optimisation: {}\n", r.study);
+    let _ = writeln!(
+        md,
+        "{}. Objective: maximise the divergence speed U_D, capped at the speed limit {:.0} ft/s (a design at or \
+         above it, or one that does not diverge, is \"divergence eliminated up to the speed limit\"). Bounds {:?} \
+         to {:?} deg. optimum.json has every start; history.csv every evaluation.\n",
+        r.optimizer, r.speed_limit_fts, r.lower, r.upper
+    );
+    let _ = writeln!(
+        md,
+        "| case | Λ (deg) | variables | optimum (deg) | U_D (ft/s) | SLSQP | starts agreeing | |projected gradient| (ft/s/deg) | thesis: θ ≈ 15-20° for Λ ≥ 25° |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
+    for (c, spec) in r.cases.iter().zip(&study.cases) {
+        let Some(best) = c.best.and_then(|b| c.runs.get(b)) else {
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | - | - | - | - | - | {} |",
+                c.case,
+                spec.sweep_deg,
+                c.variables.join(", "),
+                c.error.as_deref().unwrap_or("no run succeeded")
+            );
+            continue;
+        };
+        let agree = c
+            .runs
+            .iter()
+            .filter(|x| x.error.is_none() && (x.capped_speed_fts / best.capped_speed_fts - 1.0).abs() < 1e-6)
+            .count();
+        let fiber = c.variables == ["fiber_deg"];
+        let verdict = match (fiber, spec.sweep_deg >= 25.0, best.divergence_eliminated) {
+            (false, _, _) => "(ply angles: see the design)".to_string(),
+            (true, false, _) => "(Λ < 25°: no claim)".to_string(),
+            (true, true, true) => "divergence eliminated: no maximum to place".to_string(),
+            (true, true, false) if (15.0..=20.0).contains(&best.x[0]) => "holds".to_string(),
+            (true, true, false) => format!("does not hold (θ = {:.1}°)", best.x[0]),
+        };
+        let x: Vec<String> = best.x.iter().map(|v| format!("{v:.2}")).collect();
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {} | {agree} of {} | {:.1e} | {verdict} |",
+            c.case,
+            spec.sweep_deg,
+            c.variables.join(", "),
+            x.join(", "),
+            if best.divergence_eliminated {
+                format!("> {:.0} (eliminated)", r.speed_limit_fts)
+            } else {
+                best.speed_fts.map_or("-".into(), |u| format!("{u:.1}"))
+            },
+            best.status,
+            c.runs.len(),
+            best.projected_gradient_norm,
+        );
+    }
+    md.push('\n');
+    md
 }

@@ -7,6 +7,11 @@
 //!   parameters   fiber_deg     the case's fiber angle theta (every ply that follows it, with
 //!                              its slope d angle / d theta of the layup: +1, -1 or 0)
 //!                ply<k>_deg    the angle of ply k alone (1-based, thesis ply order)
+//!                t_ply_in, t_skin_al_in, t_spar_web_in, t_rib_web_in, a_spar_cap_in2,
+//!                a_rib_cap_in2 the generator's member sizes (per inch, per in^2): each element
+//!                              whose property moves is a cubic in the size (membrane, shear
+//!                              ~ t, bending ~ t^3, rods ~ A): four builds at p (1 + j/4) give
+//!                              its derivative exactly (Lagrange), a fifth at 1.1 p checks it
 //!   dK_e/dp      for each skin element whose material angle field moves with p (found by
 //!                generating the wing with p + 1 deg and comparing the cards: the generator's
 //!                angle is affine in p): CLT's rotated lamina stiffness is exactly
@@ -22,7 +27,7 @@
 //! is given and the case says so.
 
 use crate::Study;
-use crate::expand::{CaseSpec, Layup};
+use crate::expand::CaseSpec;
 use wingdiv_aero::divergence::{AeroelasticSystem, Roots, root_separation};
 use wingdiv_aero::spline::SplineMatrix;
 use wingdiv_core::Structure;
@@ -33,6 +38,18 @@ use wingdiv_core::model::Model;
 /// Relative separation (in 1/q) below which a root counts as repeated.
 pub const REPEATED_ROOT: f64 = 1e-6;
 
+/// The generator's dimensions that wingdiv differentiates (`[model.thesis]` names): member
+/// sizes that enter only property cards, on which an element's stiffness is a polynomial of
+/// degree 3 at most (membrane and shear ~ t, bending ~ t^3, rods ~ A).
+pub const DIMENSIONS: &[&str] = &[
+    "t_ply_in",
+    "t_skin_al_in",
+    "t_spar_web_in",
+    "t_rib_web_in",
+    "a_spar_cap_in2",
+    "a_rib_cap_in2",
+];
+
 /// A structural parameter wingdiv differentiates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Param {
@@ -40,13 +57,18 @@ pub enum Param {
     FiberDeg,
     /// The angle of one ply (0-based index; deg).
     PlyDeg(usize),
+    /// A member size of the generated wing (an entry of [`DIMENSIONS`]; model length units).
+    Dimension(&'static str),
 }
 
 impl Param {
-    /// A parameter by its study-file name (`fiber_deg`, `ply3_deg`).
+    /// A parameter by its study-file name (`fiber_deg`, `ply3_deg`, `t_ply_in`, ...).
     pub fn parse(name: &str) -> Option<Param> {
         if name == "fiber_deg" {
             return Some(Param::FiberDeg);
+        }
+        if let Some(d) = DIMENSIONS.iter().find(|d| **d == name) {
+            return Some(Param::Dimension(d));
         }
         let k: usize = name.strip_prefix("ply")?.strip_suffix("_deg")?.parse().ok()?;
         (k >= 1).then_some(Param::PlyDeg(k - 1))
@@ -69,8 +91,112 @@ impl Param {
                 Some(up.iter().zip(&base).map(|(a, b)| a - b).collect())
             }
             Param::PlyDeg(k) => (k < base.len()).then(|| (0..base.len()).map(|i| f64::from(i == k)).collect()),
+            Param::Dimension(_) => None,
         }
     }
+}
+
+/// `a^T (dK/dp) b` for a member size `name` of case `c`: the elements whose property card
+/// moves with it, each stiffness a cubic in the size, differentiated exactly from builds at
+/// `p (1 + j/4)`, j = 0..4 (Lagrange), and checked at a fifth point `1.1 p` (a stiffness that is
+/// not that cubic is refused with a note, not differentiated wrongly).
+#[allow(clippy::too_many_arguments)]
+fn dimension_form(
+    study: &Study,
+    c: &CaseSpec,
+    name: &str,
+    model: &Model,
+    structure: &Structure,
+    a: &[f64],
+    b: &[f64],
+    note: &mut Option<String>,
+) -> Result<Option<f64>, String> {
+    let source = study.source.with_params(&c.params).map_err(|(_, e)| e)?;
+    let p0 = source
+        .table()
+        .get(name)
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        .ok_or_else(|| format!("sensitivity: {name} is not a number of the model source"))?;
+    if !(p0.is_finite() && p0 > 0.0) {
+        return Err(format!("sensitivity: {name} = {p0}: a positive size is needed"));
+    }
+    let skin = match c.layup.angles(c.fiber_deg.unwrap_or(0.0)) {
+        None => wingdiv_core::generate::bannerman::Skin::Aluminum,
+        Some(a) => wingdiv_core::generate::bannerman::Skin::Plies(a),
+    };
+    // nodes s_j of the cubic, and the check point
+    const NODES: [f64; 4] = [1.0, 1.25, 1.5, 1.75];
+    const CHECK: f64 = 1.1;
+    let models: Vec<Model> = NODES
+        .iter()
+        .chain(std::iter::once(&CHECK))
+        .map(|s| {
+            let mut cj = c.clone();
+            cj.params.insert(name.to_string(), p0 * s);
+            crate::case::thesis_wing(study, &cj, skin.clone())
+        })
+        .collect::<Result<_, _>>()?;
+    // d/ds of the Lagrange basis at s = 1
+    let dl: Vec<f64> = (0..4)
+        .map(|j| {
+            let mut sum = 0.0;
+            for m in (0..4).filter(|m| *m != j) {
+                let mut prod = 1.0 / (NODES[j] - NODES[m]);
+                for l in (0..4).filter(|l| *l != j && *l != m) {
+                    prod *= (1.0 - NODES[l]) / (NODES[j] - NODES[l]);
+                }
+                sum += prod;
+            }
+            sum
+        })
+        .collect();
+    let at_check: Vec<f64> = (0..4)
+        .map(|j| {
+            (0..4)
+                .filter(|m| *m != j)
+                .map(|m| (CHECK - NODES[m]) / (NODES[j] - NODES[m]))
+                .product()
+        })
+        .collect();
+    let pid_of = |card: &wingdiv_core::card::Card| match card.fields.get(1) {
+        Some(Field::Int(p)) => u32::try_from(*p).ok(),
+        _ => None,
+    };
+    let mut form = 0.0;
+    for (id, card) in &model.elements {
+        let moved = models.iter().any(|m| {
+            m.elements.get(id) != Some(card)
+                || pid_of(card).is_some_and(|p| {
+                    m.properties.get(&wingdiv_core::PropertyId(p)) != model.properties.get(&wingdiv_core::PropertyId(p))
+                })
+        });
+        if !moved {
+            continue;
+        }
+        let mut f = [0.0; 5];
+        for (fj, m) in f.iter_mut().zip(&models) {
+            let card_j = m
+                .elements
+                .get(id)
+                .ok_or_else(|| format!("sensitivity: element {id} is missing at another {name}"))?;
+            let e = m
+                .build_card(card_j, &structure.geometry)
+                .map_err(|e| format!("sensitivity: {e}"))?;
+            *fj = element_stiffness_form(&structure.map, &structure.geometry, e.as_ref(), a, b);
+        }
+        let predicted: f64 = at_check.iter().zip(&f).map(|(w, v)| w * v).sum();
+        let scale = f.iter().fold(0.0f64, |x, v| x.max(v.abs()));
+        if (predicted - f[4]).abs() > 1e-9 * scale.max(f64::MIN_POSITIVE) {
+            *note = Some(format!(
+                "sensitivities: {} {id} is not a cubic in {name} (the check point is off by {:.1e}): no derivative",
+                card.name,
+                (predicted - f[4]).abs() / scale
+            ));
+            return Ok(None);
+        }
+        form += dl.iter().zip(&f).map(|(w, v)| w * v).sum::<f64>() / p0;
+    }
+    Ok(Some(form))
 }
 
 /// The weights of the exact derivative at phi_0 of a trigonometric polynomial with harmonics
@@ -97,6 +223,9 @@ fn stiffness_form(
     b: &[f64],
     note: &mut Option<String>,
 ) -> Result<Option<f64>, String> {
+    if let Param::Dimension(name) = p {
+        return dimension_form(study, c, name, model, structure, a, b, note);
+    }
     let Some(slopes) = p.slopes(c) else {
         return Ok(None);
     };
@@ -212,7 +341,7 @@ pub(crate) fn divergence(
             )),
         ));
     }
-    if !matches!(study.source, crate::ModelSource::Thesis(_)) || matches!(c.layup, Layup::Aluminum) {
+    if !matches!(study.source, crate::ModelSource::Thesis(_)) {
         return Ok((names.iter().map(|n| (n.clone(), None)).collect(), None));
     }
     let adj = system

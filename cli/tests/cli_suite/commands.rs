@@ -450,6 +450,8 @@ fn optimize_writes_its_outputs() {
     let history = std::fs::read_to_string(out.join("history.csv")).expect("history.csv");
     assert!(history.lines().count() > 3, "{history}");
     assert!(out.join("convergence_0.png").is_file() && out.join("convergence_0.svg").is_file());
+    let report = std::fs::read_to_string(out.join("report.md")).expect("report.md");
+    assert!(report.contains("| case2-L35") && report.contains("holds"), "{report}");
     // The same design as a study case.
     let check = text
         .replace("fiber_deg = 0\n", &format!("fiber_deg = {theta:?}\n"))

@@ -4,10 +4,12 @@
 //!
 //! Reference: the finite differences, Richardson-extrapolated from steps h = 0.01 and 0.02 deg
 //! (truncation O(h^4), negligible; what remains is the round-off of four eigen solutions over
-//! 0.02 deg). Tolerance: the 1e-6 relative for a simple root; measured 1e-9 to 1.6e-7. Cases: the thesis wing (CQUAD2 skins,
+//! 0.02 deg). Tolerance: the 1e-6 relative for a simple root; measured 1e-10 to 2.9e-7. Cases: the thesis wing (CQUAD2 skins,
 //! thesis lattice, indirect spline), case 1 (ten plies at θ) and case 2 (seven at θ, then 90,
 //! 45, -45) at 15 and 30 deg forward sweep, θ = 20: the fiber angle, ply 1 (follows θ) and
-//! ply 9 (the fixed 45 deg ply of case 2). Also: aluminum cases and CQUAD4 skins leave the
+//! ply 9 (the fixed 45 deg ply of case 2); and the six member sizes on aluminum and case-1
+//! wings with CQUAD2 and CQUAD4 skins (a size's derivative is 0 where the wing lacks the
+//! member: the ply thickness of the aluminum wing). Also: aluminum cases and CQUAD4 skins leave the
 //! columns empty (CQUAD4's condensed QM6 modes are not linear in the material: a note says so),
 //! the columns equal results.json, an unknown parameter is refused with its line, and the
 //! repeated-root check.
@@ -107,6 +109,65 @@ fn divergence_sensitivities_match_central_differences() {
             );
             worst = worst.max(rel);
             assert!(rel < 1e-6, "{} {name}: {analytic} vs {reference} ({rel:.2e})", c.case);
+        }
+    }
+    eprintln!("worst relative difference {worst:.1e}");
+}
+
+/// The member sizes: skin, ply, spar-web and rib-web thickness, spar- and rib-cap area, on
+/// the aluminum wing and case 1 (θ = 20) at 30 deg forward sweep, CQUAD2 and CQUAD4 skins
+/// (a size enters CQUAD4's condensed QM6 stiffness as a cubic too: it passes the check point).
+/// Reference: Richardson central differences in the size (relative steps 1e-3 and 2e-3).
+#[test]
+fn member_size_sensitivities_match_central_differences() {
+    let sizes = [
+        "t_skin_al_in",
+        "t_ply_in",
+        "t_spar_web_in",
+        "t_rib_web_in",
+        "a_spar_cap_in2",
+        "a_rib_cap_in2",
+    ];
+    let head = HEAD.replace(
+        "sensitivities = [\"fiber_deg\", \"ply1_deg\", \"ply9_deg\"]",
+        &format!("sensitivities = {sizes:?}"),
+    );
+    let dims = serde_json::to_value(wingdiv_core::generate::bannerman::WingDimensions::default()).expect("json");
+    let run_text = |cases: &str| -> Vec<CaseResult> {
+        let s = Study::parse(&format!("{head}{cases}"), "s.toml", std::path::Path::new("."))
+            .unwrap_or_else(|e| panic!("{e}"));
+        run(&s, &RunOptions::default(), &mut ()).results
+    };
+    let mut worst: f64 = 0.0;
+    for (layup, skin) in [("aluminum", "cquad2"), ("case1", "cquad2"), ("case1", "cquad4")] {
+        let case =
+            format!("[[cases]]\nlayup = \"{layup}\"\nskin_element = \"{skin}\"\nsweep_deg = 30\nfiber_deg = 20\n");
+        let base = run_text(&case);
+        let r = &base[0];
+        assert!(r.sensitivity_note.is_none(), "{}: {:?}", r.case, r.sensitivity_note);
+        for name in sizes {
+            let analytic = r.sensitivities[&format!("dq_psi_d_{name}")].expect("a derivative");
+            let v = dims[name].as_f64().expect("a number");
+            let (h1, h2) = (1e-3 * v, 2e-3 * v);
+            let at = [v + h1, v - h1, v + h2, v - h2];
+            let list: Vec<String> = at.iter().map(|x| format!("{x:?}")).collect();
+            let q: Vec<f64> = run_text(&format!("{case}params = {{ {name} = [{}] }}\n", list.join(", ")))
+                .iter()
+                .map(|r| r.q_psi.expect("diverges"))
+                .collect();
+            let reference = (4.0 * (q[0] - q[1]) / (2.0 * h1) - (q[2] - q[3]) / (2.0 * h2)) / 3.0;
+            let unused = reference.abs() < 1e-9 * r.q_psi.unwrap_or(1.0) / v;
+            let rel = if unused {
+                (analytic - reference).abs() / (r.q_psi.unwrap_or(1.0) / v)
+            } else {
+                (analytic - reference).abs() / reference.abs()
+            };
+            eprintln!(
+                "{} {name}: adjoint {analytic:.10e}, central differences {reference:.10e}, rel {rel:.1e}",
+                r.case
+            );
+            worst = worst.max(rel);
+            assert!(rel < 1e-6, "{} {name}: {analytic} vs {reference} ({rel:.2e})", r.case);
         }
     }
     eprintln!("worst relative difference {worst:.1e}");

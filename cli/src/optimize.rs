@@ -1,12 +1,15 @@
 //! `wingdiv optimize FILE.toml [--out DIR]`: the study file's `[optimize]` table run by SLSQP
 //! with the analytic divergence sensitivities (`wingdiv_study::optimize`); writes
-//! `optimum.json`, `report.md`, `history.csv` and one convergence figure per case.
+//! `optimum.json`, `report.md`, `history.csv`, `optimize.mcap` (channels `/optimize`, one
+//! message per evaluation, and `/optimize/run`) and one convergence figure per case.
 
 use anyhow::{Context, Result};
 use std::path::PathBuf;
 use wingdiv_study::Study;
+use wingdiv_study::optimize::OptimizeReport;
 use wingdiv_study::optimize::{history_csv, optimize, report_md};
 use wingdiv_viz::convergence::{ConvergenceRun, write_convergence};
+use wingdiv_viz::mcap_sink::{OptimizeEvaluationMessage, OptimizeRecord, OptimizeRunMessage, write_optimize_recording};
 
 /// `wingdiv optimize` arguments.
 #[derive(clap::Args, Debug, Clone)]
@@ -36,6 +39,10 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     let path = out.join("history.csv");
     wingdiv_core::fsio::write_atomic(&path, history_csv(&report).as_bytes())?;
     written.push(path);
+    let path = out.join("optimize.mcap");
+    written.push(
+        write_optimize_recording(&path, &records(&report)).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?,
+    );
     for (i, c) in report.cases.iter().enumerate() {
         if c.runs.is_empty() {
             continue;
@@ -95,4 +102,43 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     }
     eprintln!("wrote {} files to {}", written.len(), out.display());
     Ok(())
+}
+
+/// The recording's messages: each run's evaluations, then its outcome.
+fn records(r: &OptimizeReport) -> Vec<OptimizeRecord> {
+    let mut out = Vec::new();
+    for (ci, c) in r.cases.iter().enumerate() {
+        for (si, run) in c.runs.iter().enumerate() {
+            for e in &run.history {
+                out.push(OptimizeRecord::Evaluation(OptimizeEvaluationMessage {
+                    case_index: ci,
+                    case: c.case.clone(),
+                    start: si + 1,
+                    evaluation: e.evaluation,
+                    variables: c.variables.clone(),
+                    x: e.x.clone(),
+                    q_psi: e.q_psi,
+                    speed_fts: e.speed_fts,
+                    capped_speed_fts: e.capped_speed_fts,
+                    gradient: e.gradient.clone(),
+                }));
+            }
+            out.push(OptimizeRecord::Run(OptimizeRunMessage {
+                case_index: ci,
+                case: c.case.clone(),
+                start: si + 1,
+                start_x: run.start.clone(),
+                status: run.status.clone(),
+                x: run.x.clone(),
+                speed_fts: run.speed_fts,
+                capped_speed_fts: run.capped_speed_fts,
+                divergence_eliminated: run.divergence_eliminated,
+                projected_gradient_norm: run.projected_gradient_norm,
+                evaluations: run.evaluations,
+                error: run.error.clone(),
+                best: c.best == Some(si),
+            }));
+        }
+    }
+    out
 }

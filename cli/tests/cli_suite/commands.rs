@@ -450,6 +450,29 @@ fn optimize_writes_its_outputs() {
     let history = std::fs::read_to_string(out.join("history.csv")).expect("history.csv");
     assert!(history.lines().count() > 3, "{history}");
     assert!(out.join("convergence_0.png").is_file() && out.join("convergence_0.svg").is_file());
+    // optimize.mcap: one /optimize message per evaluation (as history.csv's rows), one
+    // /optimize/run per start, each valid JSON of its channel's schema name.
+    let bytes = std::fs::read(out.join("optimize.mcap")).expect("optimize.mcap");
+    let (mut evaluations, mut runs) = (0, 0);
+    for m in wingdiv_viz::mcap_sink::mcap::MessageStream::new(&bytes).expect("mcap") {
+        let m = m.expect("message");
+        let v: serde_json::Value = serde_json::from_slice(&m.data).expect("json");
+        match m.channel.topic.as_str() {
+            "/optimize" => {
+                evaluations += 1;
+                assert!(v["x"].is_array() && v["capped_speed_fts"].is_number(), "{v}");
+            }
+            "/optimize/run" => runs += 1,
+            t => panic!("topic {t}"),
+        }
+        assert!(
+            m.channel
+                .schema
+                .as_ref()
+                .is_some_and(|s| s.name.starts_with("wingdiv.Optimize"))
+        );
+    }
+    assert_eq!((evaluations, runs), (history.lines().count() - 1, 3));
     let report = std::fs::read_to_string(out.join("report.md")).expect("report.md");
     assert!(report.contains("| case2-L35") && report.contains("holds"), "{report}");
     // The same design as a study case.

@@ -420,3 +420,65 @@ fn log_and_warnings_are_recorded() {
     assert_eq!(r.info, info);
     assert!(r.results.is_empty() && r.cancelled == Some(true));
 }
+
+/// `optimize.mcap` (`wingdiv optimize`): both channels carry schemas that their messages
+/// validate against (boon), in the order written, with log times in that order; an optimisation
+/// recorded twice gives the same bytes.
+#[test]
+fn optimize_recording_validates_and_is_reproducible() {
+    use wingdiv_viz::mcap_sink::{
+        OptimizeEvaluationMessage, OptimizeRecord, OptimizeRunMessage, optimize_schemas, write_optimize_recording,
+    };
+    let dir = scratch("optimize-recording");
+    let eval = |k: usize, x: f64| {
+        OptimizeRecord::Evaluation(OptimizeEvaluationMessage {
+            case_index: 0,
+            case: "case2-L35".into(),
+            start: 1,
+            evaluation: k,
+            variables: vec!["fiber_deg".into()],
+            x: vec![x],
+            q_psi: Some(6.9),
+            speed_fts: if k == 1 { None } else { Some(756.3) },
+            capped_speed_fts: 756.3,
+            gradient: vec![1e-6],
+        })
+    };
+    let records = vec![
+        eval(1, 0.0),
+        eval(2, 16.02),
+        OptimizeRecord::Run(OptimizeRunMessage {
+            case_index: 0,
+            case: "case2-L35".into(),
+            start: 1,
+            start_x: vec![0.0],
+            status: "FtolReached".into(),
+            x: vec![16.02],
+            speed_fts: Some(756.3),
+            capped_speed_fts: 756.3,
+            divergence_eliminated: false,
+            projected_gradient_norm: 5e-11,
+            evaluations: 2,
+            error: None,
+            best: true,
+        }),
+    ];
+    let a = write_optimize_recording(&dir.join("a.mcap"), &records).unwrap_or_else(|e| panic!("{e}"));
+    let b = write_optimize_recording(&dir.join("b.mcap"), &records).unwrap_or_else(|e| panic!("{e}"));
+    let bytes = std::fs::read(&a).expect("read");
+    assert_eq!(bytes, std::fs::read(&b).expect("read"), "not reproducible");
+    let schemas: std::collections::BTreeMap<&str, serde_json::Value> =
+        optimize_schemas().into_iter().map(|(t, _, s)| (t, s)).collect();
+    let mut topics = Vec::new();
+    let mut last = 0;
+    for m in mcap::MessageStream::new(&bytes).expect("mcap") {
+        let m = m.expect("message");
+        let v: serde_json::Value = serde_json::from_slice(&m.data).expect("json");
+        let errors = validate(&schemas[m.channel.topic.as_str()], &v);
+        assert!(errors.is_empty(), "{}: {errors:?}", m.channel.topic);
+        assert!(m.log_time >= last);
+        last = m.log_time;
+        topics.push(m.channel.topic.clone());
+    }
+    assert_eq!(topics, ["/optimize", "/optimize", "/optimize/run"]);
+}

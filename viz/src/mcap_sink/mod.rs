@@ -24,11 +24,13 @@
 
 mod messages;
 mod observer;
+mod optimize;
 mod salvage;
 mod schemas;
 
 pub use messages::*;
 pub use observer::{McapObserver, McapOutcome};
+pub use optimize::*;
 pub use salvage::{Salvaged, salvage};
 pub use schemas::schemas;
 

@@ -1,7 +1,9 @@
 //! `wingdiv optimize FILE.toml [--out DIR]`: the study file's `[optimize]` table run by SLSQP
 //! with the analytic divergence sensitivities (`wingdiv_study::optimize`); writes
 //! `optimum.json`, `report.md`, `history.csv`, `optimize.mcap` (channels `/optimize`, one
-//! message per evaluation, and `/optimize/run`) and one convergence figure per case.
+//! message per evaluation, and `/optimize/run`), one convergence figure per case and, with the
+//! study's `rerun` sink, `optimize.rrd` (each evaluation's wing and divergence mode on the
+//! `iteration` timeline).
 
 use anyhow::{Context, Result};
 use std::path::PathBuf;
@@ -26,8 +28,11 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     let study = Study::read(&a.file)?;
     let out = a.out.clone().unwrap_or_else(|| study.output_dir());
     std::fs::create_dir_all(&out).with_context(|| format!("{}: cannot create the directory", out.display()))?;
+    // A rerun recording when the study's sinks ask for one: each evaluation's wing and
+    // divergence mode on the `iteration` timeline.
+    let rerun = study.info.sinks.iter().any(|s| s == "rerun");
     let report =
-        optimize(&study, &mut |l| eprintln!("{l}")).map_err(|e| anyhow::anyhow!("{}: {e}", a.file.display()))?;
+        optimize(&study, rerun, &mut |l| eprintln!("{l}")).map_err(|e| anyhow::anyhow!("{}: {e}", a.file.display()))?;
     let json = serde_json::to_string_pretty(&report)? + "\n";
     let mut written = Vec::new();
     let path = out.join("optimum.json");
@@ -43,6 +48,11 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     written.push(
         write_optimize_recording(&path, &records(&report)).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?,
     );
+    if rerun {
+        let path = out.join("optimize.rrd");
+        record_rerun(&path, &report)?;
+        written.push(path);
+    }
     for (i, c) in report.cases.iter().enumerate() {
         if c.runs.is_empty() {
             continue;
@@ -141,4 +151,33 @@ fn records(r: &OptimizeReport) -> Vec<OptimizeRecord> {
         }
     }
     out
+}
+
+/// optimize.rrd: every evaluation of every run (`wingdiv_viz::rerun_sink::log_optimize_evaluation`).
+fn record_rerun(path: &std::path::Path, r: &OptimizeReport) -> Result<()> {
+    use wingdiv_viz::rerun_sink::{log_optimize_evaluation, open_recording};
+    let tmp = wingdiv_core::fsio::temp_path(path);
+    let rec = open_recording(&wingdiv_viz::RerunTarget::Save(tmp.clone()), "wingdiv-optimize")?;
+    let fail = |e: &dyn std::fmt::Display| anyhow::anyhow!("{}: {e}", path.display());
+    for (ci, c) in r.cases.iter().enumerate() {
+        for (si, run) in c.runs.iter().enumerate() {
+            for e in &run.history {
+                log_optimize_evaluation(
+                    &rec,
+                    ci,
+                    si + 1,
+                    e.evaluation,
+                    e.capped_speed_fts,
+                    &c.variables,
+                    &e.x,
+                    e.mode.as_ref(),
+                )
+                .map_err(|e| fail(&e))?;
+            }
+        }
+    }
+    rec.flush_blocking().map_err(|e| fail(&e))?;
+    drop(rec);
+    wingdiv_core::fsio::commit_temp(&tmp, path).map_err(|e| fail(&e))?;
+    Ok(())
 }

@@ -272,6 +272,10 @@ pub struct Evaluation {
     pub capped_speed_fts: f64,
     /// d capped U_D / dx (ft/s per deg).
     pub gradient: Vec<f64>,
+    /// The divergence mode of the design, where the optimisation keeps modes (for the
+    /// recordings) and the wing diverges.
+    #[serde(skip)]
+    pub mode: Option<wingdiv_core::results::DivergenceMode>,
 }
 
 /// One start's run.
@@ -392,6 +396,7 @@ fn evaluate(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, x: &[f64]
         speed_fts: r.speed_fts,
         capped_speed_fts: capped,
         gradient,
+        mode: r.mode,
     })
 }
 
@@ -506,8 +511,9 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
     }
 }
 
-/// Optimise every case of `study` (its `[optimize]` table); `log` gets a line per run.
-pub fn optimize(study: &Study, log: &mut dyn FnMut(&str)) -> Result<OptimizeReport, String> {
+/// Optimise every case of `study` (its `[optimize]` table); `log` gets a line per run. With
+/// `modes`, each evaluation keeps its divergence mode (for the rerun recording).
+pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result<OptimizeReport, String> {
     let o = study
         .optimize
         .as_ref()
@@ -518,7 +524,7 @@ pub fn optimize(study: &Study, log: &mut dyn FnMut(&str)) -> Result<OptimizeRepo
     s.sensitivities = o.variables.clone();
     s.flutter = None;
     s.natural_modes = 0;
-    s.modes = false;
+    s.modes = modes;
     s.info.sinks.clear();
     let mut cases = Vec::new();
     for c in &study.cases {

@@ -475,6 +475,19 @@ fn optimize_writes_its_outputs() {
     assert_eq!((evaluations, runs), (history.lines().count() - 1, 3));
     let report = std::fs::read_to_string(out.join("report.md")).expect("report.md");
     assert!(report.contains("| case2-L35") && report.contains("holds"), "{report}");
+    // optimize.rrd (the example's rerun sink): the objective and each iterate's wing and mode.
+    let rrd = wingdiv_viz::rerun_sink::summarize_rrd(&out.join("optimize.rrd")).unwrap_or_else(|e| panic!("{e}"));
+    for entity in [
+        "/optimize/case_0/U_D/start_1",
+        "/optimize/case_0/x/fiber_deg/start_3",
+        "/optimize/case_0/start_2/wing/mode/skin",
+    ] {
+        assert!(
+            rrd.entities.contains_key(entity),
+            "no {entity}: {:?}",
+            rrd.entities.keys().collect::<Vec<_>>()
+        );
+    }
     // The same design as a study case.
     let check = text
         .replace("fiber_deg = 0\n", &format!("fiber_deg = {theta:?}\n"))

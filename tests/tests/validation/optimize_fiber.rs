@@ -27,7 +27,7 @@ fn example() -> (String, Study) {
 fn fiber_optimum_is_at_least_the_best_of_the_thesis_grid() {
     let (text, study) = example();
     assert_eq!(study.cases.len(), 4);
-    let report = optimize(&study, &mut |l| eprintln!("{l}")).unwrap_or_else(|e| panic!("{e}"));
+    let report = optimize(&study, false, &mut |l| eprintln!("{l}")).unwrap_or_else(|e| panic!("{e}"));
     let limit = report.speed_limit_fts;
     // The grid: the same cases at every 5 degrees.
     let grid_text = text

@@ -801,3 +801,37 @@ pub fn summarize_rrd(path: &Path) -> Result<RrdSummary, String> {
     }
     Ok(s)
 }
+
+/// One evaluation of an optimisation (`wingdiv optimize`, optimize.rrd) under
+/// `optimize/case_<case>`, on the `iteration` timeline (the evaluation number within its run):
+/// the objective min(U_D, U_limit) as `U_D/start_<n>`, each variable as `x/<name>/start_<n>`,
+/// and the design's wing and divergence mode as `start_<n>/wing` (when it diverges).
+#[allow(clippy::too_many_arguments)]
+pub fn log_optimize_evaluation(
+    rec: &RecordingStream,
+    case: usize,
+    start: usize,
+    evaluation: usize,
+    objective: f64,
+    variables: &[String],
+    x: &[f64],
+    mode: Option<&DivergenceMode>,
+) -> LogResult {
+    let base = format!("optimize/case_{case}");
+    rec.reset_time();
+    rec.set_time_sequence("iteration", evaluation as i64);
+    rec.log(format!("{base}/U_D/start_{start}"), &rerun::Scalars::single(objective))?;
+    for (name, v) in variables.iter().zip(x) {
+        rec.log(format!("{base}/x/{name}/start_{start}"), &rerun::Scalars::single(*v))?;
+    }
+    if let Some(m) = mode {
+        log_mode(
+            rec,
+            &format!("{base}/start_{start}/wing"),
+            m,
+            mode_factor(m, 0.1),
+            false,
+        )?;
+    }
+    Ok(())
+}

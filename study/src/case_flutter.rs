@@ -153,7 +153,20 @@ pub(crate) fn solve(
                 }
             };
             let l = crate::case::thesis_lattice_with(&p, c.sweep_deg, per_bay, chord).map_err(|e| e.to_string())?;
-            let set = match f.box_spline {
+            let generated = matches!(source, crate::ModelSource::Thesis(_));
+            let kind = match f.box_spline {
+                Some(BoxSpline::Plate) if !generated => {
+                    return Err(
+                        "flutter: [flutter] box_spline = \"plate\" splines to the generated wing's spar-cap grids; a deck's \
+                         structure has its own grid numbering: use box_spline = \"surface\""
+                            .into(),
+                    );
+                }
+                Some(k) => k,
+                None if generated => BoxSpline::Plate,
+                None => BoxSpline::Surface,
+            };
+            let set = match kind {
                 BoxSpline::Plate => {
                     let spline = wingdiv_aero::spline::PlateSpline {
                         label: "[flutter] box_spline = \"plate\" (upper spar-cap grids)".into(),
@@ -176,7 +189,7 @@ pub(crate) fn solve(
             // The plate spline is SPLINE1's, seen at the box centre as Nastran does (plunge and
             // pitch there, the force point's plunge from them); the surface spline at the
             // force and control points themselves.
-            let points = match f.box_spline {
+            let points = match kind {
                 BoxSpline::Plate => crate::sol144::BoxPoints::Centre,
                 BoxSpline::Surface => crate::sol144::BoxPoints::Exact,
             };

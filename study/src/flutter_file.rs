@@ -20,11 +20,12 @@
 //! boxes = [2, 8]               # the flutter lattice: strips per bay, boxes across the chord,
 //!                              # on the thesis lattice's outline (default: the case's own
 //!                              # lattice and spline)
-//! box_spline = "plate"         # the flutter lattice's spline (with boxes): plate (default),
-//!                              # surface
+//! box_spline = "plate"         # the flutter lattice's spline (with boxes): plate (default on
+//!                              # the generated wing), surface (default on a deck's structure)
 //! ```
 //! `box_spline`: **plate** is Nastran's SPLINE1 (the infinite plate spline) through the upper
-//! spar-cap grids of every span row, as a practitioner splines a box wing to its hard points;
+//! spar-cap grids of every span row of the generated wing (a deck's structure has its own grid
+//! numbering: there the default is the surface spline, and plate is refused), as a practitioner splines a box wing to its hard points;
 //! NASTRAN-95 runs the same (tests/data/flutter/thesis_n95.json). **surface** projects each box
 //! point onto the skin elements' shape functions: exact for the skins' own deformation, so on
 //! a refined wing it also carries the local bending of thin skin panels into the lattice, and
@@ -125,8 +126,9 @@ pub struct StudyFlutter {
     /// The flutter lattice (strips per bay, chordwise boxes) on the thesis outline; `None`:
     /// the case's lattice and spline.
     pub boxes: Option<(u32, u32)>,
-    /// The flutter lattice's spline (with `boxes`).
-    pub box_spline: BoxSpline,
+    /// The flutter lattice's spline (with `boxes`); `None`: the plate spline on the generated
+    /// wing, the surface spline on a deck's structure (whose grids are not the generator's).
+    pub box_spline: Option<BoxSpline>,
 }
 
 impl StudyFlutter {
@@ -354,7 +356,7 @@ impl StudyFlutter {
             },
         };
         let box_spline = match &t.box_spline {
-            None => BoxSpline::Plate,
+            None => None,
             Some(b) => {
                 let kind = match b.get_ref().as_str() {
                     "plate" => BoxSpline::Plate,
@@ -376,7 +378,7 @@ impl StudyFlutter {
                          bay, boxes across the chord] (without boxes the case's own lattice and spline apply)",
                     ));
                 }
-                kind
+                Some(kind)
             }
         };
         (problems.len() == n0).then_some(StudyFlutter {

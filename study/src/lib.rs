@@ -332,6 +332,24 @@ impl Study {
             aero_settings.insert(k.clone(), json);
         }
         let kind = source.as_ref().map_or("thesis", |s| s.kind());
+        if let (Some(fl), Some(t)) = (&flutter, &f.flutter)
+            && fl.box_spline == Some(flutter_file::BoxSpline::Plate)
+            && kind != "thesis"
+        {
+            let at = t
+                .get_ref()
+                .box_spline
+                .as_ref()
+                .map_or(t.span().start, |b| b.span().start);
+            problems.push(values::located(
+                at,
+                ErrorClass::Range,
+                format!(
+                    "[flutter] box_spline = \"plate\" splines to the generated wing's spar-cap grids; a {kind} source has \
+                     its own grid numbering: use box_spline = \"surface\" (the default there)"
+                ),
+            ));
+        }
         let mut cases = Vec::new();
         if f.cases.is_empty() {
             problems.push(values::located(

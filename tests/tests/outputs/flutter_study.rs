@@ -420,3 +420,35 @@ fiber_deg = [0, 0, 0, 20]
         }
     }
 }
+
+/// On a deck's structure the flutter lattice's default spline is the surface spline (the
+/// deck's grids are not the generator's), and the plate spline through the generator's
+/// spar-cap grids is refused, not applied to whatever grids carry those numbers.
+#[test]
+fn plate_box_spline_is_refused_on_a_deck_structure() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    let text = std::fs::read_to_string(dir.join("deck_case1.toml")).expect("example");
+    let head = text
+        .split("[[cases]]")
+        .next()
+        .expect("head")
+        .replace("sinks = [\"tables\"]", "sinks = [\"tables\"]\nflutter = true");
+    let flutter = "[flutter]\nvelocities = { from = 100, to = 2500, step = 100 }\nmodes = 4\nboxes = [1, 4]\n";
+    let cases = "[[cases]]\nsweep_deg = 30\n";
+    let plate = format!("{head}{flutter}box_spline = \"plate\"\n{cases}");
+    let e = Study::parse(&plate, "deck-flutter.toml", &dir)
+        .expect_err("refused")
+        .to_string();
+    let line = plate[..plate.find("box_spline").expect("key")].matches('\n').count() + 1;
+    assert!(
+        e.contains(&format!("line {line}")) && e.contains("splines to the generated wing's spar-cap grids"),
+        "{e}"
+    );
+    let s =
+        Study::parse(&format!("{head}{flutter}{cases}"), "deck-flutter.toml", &dir).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(
+        s.flutter.as_ref().map(|f| f.box_spline),
+        Some(None),
+        "the default is chosen by the source"
+    );
+}

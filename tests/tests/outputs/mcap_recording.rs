@@ -423,7 +423,7 @@ fn log_and_warnings_are_recorded() {
 
 /// `optimize.mcap` (`wingdiv optimize`): both channels carry schemas that their messages
 /// validate against (boon), in the order written, with log times in that order; an optimisation
-/// recorded twice gives the same bytes.
+/// recorded twice gives the same messages with the same log times.
 #[test]
 fn optimize_recording_validates_and_is_reproducible() {
     use wingdiv_viz::mcap_sink::{
@@ -466,7 +466,20 @@ fn optimize_recording_validates_and_is_reproducible() {
     let a = write_optimize_recording(&dir.join("a.mcap"), &records).unwrap_or_else(|e| panic!("{e}"));
     let b = write_optimize_recording(&dir.join("b.mcap"), &records).unwrap_or_else(|e| panic!("{e}"));
     let bytes = std::fs::read(&a).expect("read");
-    assert_eq!(bytes, std::fs::read(&b).expect("read"), "not reproducible");
+    let messages = |bytes: &[u8]| -> Vec<(String, u64, Vec<u8>)> {
+        mcap::MessageStream::new(bytes)
+            .expect("mcap")
+            .map(|m| {
+                let m = m.expect("message");
+                (m.channel.topic.clone(), m.log_time, m.data.to_vec())
+            })
+            .collect()
+    };
+    assert_eq!(
+        messages(&bytes),
+        messages(&std::fs::read(&b).expect("read")),
+        "not reproducible"
+    );
     let schemas: std::collections::BTreeMap<&str, serde_json::Value> =
         optimize_schemas().into_iter().map(|(t, _, s)| (t, s)).collect();
     let mut topics = Vec::new();

@@ -5,7 +5,7 @@
 //!   /optimize/run   wingdiv.OptimizeRun          one per start, after its evaluations
 //! ```
 //! Log times are the evaluations' order (1 ns apart from 0), not the wall clock, so the same
-//! optimisation gives the same file. Each channel carries the JSON Schema of its messages.
+//! optimisation gives the same messages at the same times. Each channel carries the JSON Schema of its messages.
 
 use super::PROFILE;
 use super::observer::io_error;

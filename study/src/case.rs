@@ -80,11 +80,7 @@ pub fn case_model(study: &Study, c: &CaseSpec) -> Result<(BuiltModel, Option<u32
     let source = study.source.with_params(&c.params).map_err(|(_, e)| e)?;
     match &source {
         ModelSource::Thesis(p) => {
-            let skin = match c.layup.angles(c.fiber_deg.unwrap_or(0.0)) {
-                None => Skin::Aluminum,
-                Some(a) => Skin::Plies(a),
-            };
-            let model = thesis_wing(study, c, skin)?;
+            let model = thesis_wing(study, c, c.skin(p.n_bays as usize))?;
             Ok((
                 model.build().map_err(|e| e.to_string())?,
                 Some(1),

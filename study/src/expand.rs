@@ -93,6 +93,15 @@ pub struct CaseSpec {
     /// Whether the case solves flutter when the study asks for it (its group's `flutter`,
     /// default true).
     pub flutter: bool,
+    /// The fiber angle per spanwise region of the skin (deg; empty: `fiber_deg` everywhere):
+    /// the bays split into `len()` equal runs from the root, each with the layup at its own
+    /// angle. Set by `wingdiv optimize` (per-region designs), not by study files.
+    pub region_fiber_deg: Vec<f64>,
+}
+
+/// The region (0-based) of bay `k` among `n_bays` bays split into `n` equal runs from the root.
+pub fn region_of(k: usize, n_bays: usize, n: usize) -> usize {
+    (k * n / n_bays.max(1)).min(n.saturating_sub(1))
 }
 
 /// Label text of a number (integers without a decimal point).
@@ -123,6 +132,34 @@ impl CaseSpec {
             self.mach,
             self.params
         ) + if self.flutter { "" } else { " flutter: false" }
+            + &if self.region_fiber_deg.is_empty() {
+                String::new()
+            } else {
+                format!(" region_fiber_deg: {:?}", self.region_fiber_deg)
+            }
+    }
+
+    /// The generated wing's skin of this case: its layup at its fiber angle, or at each
+    /// region's angle bay by bay (`n_bays` bays).
+    pub fn skin(&self, n_bays: usize) -> wingdiv_core::generate::bannerman::Skin {
+        use wingdiv_core::generate::bannerman::Skin;
+        let theta = self.fiber_deg.unwrap_or(0.0);
+        let Some(uniform) = self.layup.angles(theta) else {
+            return Skin::Aluminum;
+        };
+        let n = self.region_fiber_deg.len();
+        if n == 0 {
+            return Skin::Plies(uniform);
+        }
+        Skin::Bays(
+            (0..n_bays)
+                .map(|k| {
+                    self.layup
+                        .angles(self.region_fiber_deg[region_of(k, n_bays, n)])
+                        .unwrap_or_else(|| uniform.clone())
+                })
+                .collect(),
+        )
     }
 
     fn make_label(&self, source: &str) -> String {
@@ -366,6 +403,7 @@ pub fn expand_group(g: &Spanned<CaseGroup>, source: &str, aero_names: &[&str]) -
                 .map(|(j, (k, v))| (k.clone(), v[idx[8 + j]]))
                 .collect(),
             flutter: g.flutter.as_ref().is_none_or(|f| *f.get_ref()),
+            region_fiber_deg: Vec::new(),
         });
     }
     Ok(cases)

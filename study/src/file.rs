@@ -317,7 +317,7 @@ impl OutputTable {
                     ErrorClass::Range,
                     format!(
                         "sensitivities: '{n}' is not a parameter wingdiv differentiates; expected fiber_deg, ply<k>_deg \
-                         (k = 1, 2, ...: one ply's angle) or a member size: {}",
+                         (k = 1, 2, ...: one ply's angle), fiber_deg_r<j>_of_<n> (region j of n) or a member size: {}",
                         crate::sensitivity::DIMENSIONS.join(", ")
                     ),
                 ));

@@ -11,6 +11,10 @@
 //!                               # all) counts as "divergence eliminated up to the limit"
 //! max_evaluations = 80          # per start
 //! tolerance = 1e-8              # relative change of the objective that stops a run
+//! regions = 3                   # with variables = ["fiber_deg"]: one fiber angle per spanwise
+//!                               # region (equal runs of bays from the root), named
+//!                               # fiber_deg_r1_of_3, ...
+//! max_region_change = 15.0      # deg: |θ_r - θ_r+1| <= 15 between neighbouring regions
 //! ```
 //! Every case of the study's `[[cases]]` is optimised on its own (a composite layup of the
 //! generated wing: its fiber angle, or its plies' angles with the rest of its layup fixed).
@@ -53,6 +57,11 @@ pub struct OptimizeTable {
     pub tolerance: Option<Spanned<f64>>,
     /// The objective (only `divergence` for now).
     pub objective: Option<Spanned<String>>,
+    /// Spanwise regions of the skin, each with its own fiber angle (with `variables =
+    /// ["fiber_deg"]`; default 1).
+    pub regions: Option<Spanned<i64>>,
+    /// The largest change of fiber angle between neighbouring regions (deg; default none).
+    pub max_region_change: Option<Spanned<f64>>,
 }
 
 /// The optimisation request, checked.
@@ -72,14 +81,60 @@ pub struct Optimize {
     pub max_evaluations: usize,
     /// Relative objective change that stops a run.
     pub tolerance: f64,
+    /// Spanwise regions (1: the whole skin; more: `fiber_deg_r<j>_of_<n>` variables).
+    pub regions: usize,
+    /// The largest change of angle between neighbouring regions (deg).
+    pub max_region_change: Option<f64>,
 }
 
 impl Optimize {
     /// Check `[optimize]`; problems are pushed with their positions.
     pub fn parse(t: &OptimizeTable, fts_per_speed: f64, problems: &mut Vec<Located>) -> Option<Optimize> {
         let n0 = problems.len();
-        let names = t.variables.get_ref();
         let at = t.variables.span().start;
+        let regions = match &t.regions {
+            None => 1,
+            Some(r) if (1..=50).contains(r.get_ref()) => *r.get_ref() as usize,
+            Some(r) => {
+                problems.push(located(
+                    r.span().start,
+                    ErrorClass::Range,
+                    format!(
+                        "[optimize] regions = {}: expected 1 to 50 (at most one per bay)",
+                        r.get_ref()
+                    ),
+                ));
+                1
+            }
+        };
+        if regions > 1 && t.variables.get_ref() != &["fiber_deg".to_string()] {
+            problems.push(located(
+                t.regions.as_ref().map_or(at, |r| r.span().start),
+                ErrorClass::Unsupported,
+                "[optimize] regions: per-region designs take variables = [\"fiber_deg\"] (one fiber angle per region); \
+                 per-region ply angles are not implemented",
+            ));
+        }
+        let max_region_change = t.max_region_change.as_ref().map(|m| *m.get_ref());
+        if let Some(m) = &t.max_region_change
+            && !(m.get_ref().is_finite() && *m.get_ref() > 0.0 && regions > 1)
+        {
+            problems.push(located(
+                m.span().start,
+                ErrorClass::Range,
+                format!(
+                    "[optimize] max_region_change = {}: expected a positive angle, with regions = 2 or more",
+                    m.get_ref()
+                ),
+            ));
+        }
+        // The design variables: the names as given, or one fiber angle per region.
+        let expanded: Vec<String> = if regions > 1 {
+            (1..=regions).map(|j| format!("fiber_deg_r{j}_of_{regions}")).collect()
+        } else {
+            t.variables.get_ref().clone()
+        };
+        let names = &expanded;
         if names.is_empty() {
             problems.push(located(
                 at,
@@ -170,7 +225,7 @@ impl Optimize {
                         .iter()
                         .map(|x| numbers("[optimize] starts", &Spanned::new(v.span(), x.clone())))
                         .collect(),
-                    _ => numbers("[optimize] starts", v).map(|x| x.into_iter().map(|s| vec![s]).collect()),
+                    _ => numbers("[optimize] starts", v).map(|x| x.into_iter().map(|s| vec![s; regions]).collect()),
                 };
                 match lists {
                     Err(e) => {
@@ -246,6 +301,8 @@ impl Optimize {
             ));
         }
         (problems.len() == n0).then(|| Optimize {
+            regions,
+            max_region_change,
             variables: names.clone(),
             lower,
             upper,
@@ -295,8 +352,12 @@ pub struct Run {
     pub capped_speed_fts: f64,
     /// Whether U_D there is at or above the speed limit (or the wing does not diverge).
     pub divergence_eliminated: bool,
-    /// The projected gradient's norm there (ft/s per deg): 0 at a KKT point.
+    /// The projected gradient's norm there (ft/s per deg): 0 at a KKT point of the bounds
+    /// (with `max_region_change` an active limit leaves it non-zero).
     pub projected_gradient_norm: f64,
+    /// The largest change of angle between neighbouring regions there (deg; region designs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub region_change_deg: Option<f64>,
     /// Objective evaluations.
     pub evaluations: usize,
     /// Why the run stopped early, if it did (an evaluation that failed, no derivative).
@@ -345,6 +406,10 @@ fn design(c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<CaseSpec, String> {
         d.fiber_deg = Some(x[0]);
         return Ok(d);
     }
+    if vars.iter().all(|p| matches!(p, Param::FiberRegion { .. })) {
+        d.region_fiber_deg = x.to_vec();
+        return Ok(d);
+    }
     let mut angles = c
         .layup
         .angles(c.fiber_deg.unwrap_or(0.0))
@@ -353,7 +418,9 @@ fn design(c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<CaseSpec, String> {
         match p {
             Param::PlyDeg(k) if *k < angles.len() => angles[*k] = *v,
             Param::PlyDeg(k) => return Err(format!("ply{}_deg: the layup has {} plies", k + 1, angles.len())),
-            Param::FiberDeg | Param::Dimension(_) => return Err(format!("{p:?} with ply angles")),
+            Param::FiberDeg | Param::Dimension(_) | Param::FiberRegion { .. } => {
+                return Err(format!("{p:?} with ply angles"));
+            }
         }
     }
     d.layup = Layup::Plies(angles.into_iter().map(crate::values::Ply::Fixed).collect());
@@ -477,7 +544,28 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
         let mut guard = d.borrow_mut();
         objective(x, g, &mut guard)
     };
-    let cons: Vec<&dyn slsqp::Func<&std::cell::RefCell<&mut Data<'_>>>> = Vec::new();
+    // The region-change limit as linear inequalities, negative when met:
+    // s (x_r - x_{r+1}) - max_change <= 0 for s = +1, -1.
+    let limits: Vec<_> = match o.max_region_change {
+        None => Vec::new(),
+        Some(m) => (0..start.len().saturating_sub(1))
+            .flat_map(|r| [(r, 1.0), (r, -1.0)])
+            .map(|(r, sign)| {
+                move |x: &[f64], g: Option<&mut [f64]>, _: &mut &std::cell::RefCell<&mut Data<'_>>| -> f64 {
+                    if let Some(g) = g {
+                        g.iter_mut().for_each(|v| *v = 0.0);
+                        g[r] = sign;
+                        g[r + 1] = -sign;
+                    }
+                    sign * (x[r] - x[r + 1]) - m
+                }
+            })
+            .collect(),
+    };
+    let cons: Vec<&dyn slsqp::Func<&std::cell::RefCell<&mut Data<'_>>>> = limits
+        .iter()
+        .map(|c| c as &dyn slsqp::Func<&std::cell::RefCell<&mut Data<'_>>>)
+        .collect();
     let outcome = slsqp::minimize(f, start, &bounds, &cons, &cell, o.max_evaluations, Some(tols));
     let _ = cell.into_inner();
     let (status, x) = match outcome {
@@ -496,6 +584,7 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
         Err(_) => (None, None, 0.0, f64::NAN),
     };
     let error = data.error.clone().or_else(|| last.err());
+    let region_change_deg = (o.regions > 1).then(|| x.windows(2).map(|w| (w[0] - w[1]).abs()).fold(0.0, f64::max));
     Run {
         start: start.to_vec(),
         status,
@@ -505,6 +594,7 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
         q_psi: q,
         capped_speed_fts: capped,
         projected_gradient_norm: pg,
+        region_change_deg,
         evaluations: data.history.len(),
         error,
         history: data.history,
@@ -538,11 +628,14 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
         let own: Option<Vec<f64>> = match (vars.as_slice(), c.layup.angles(c.fiber_deg.unwrap_or(0.0))) {
             (_, None) => None,
             ([Param::FiberDeg], Some(_)) => c.fiber_deg.map(|t| vec![t]),
+            (v, Some(_)) if v.iter().all(|p| matches!(p, Param::FiberRegion { .. })) => {
+                c.fiber_deg.map(|t| vec![t; v.len()])
+            }
             (v, Some(a)) => v
                 .iter()
                 .map(|p| match p {
                     Param::PlyDeg(k) => a.get(*k).copied(),
-                    Param::FiberDeg | Param::Dimension(_) => None,
+                    Param::FiberDeg | Param::Dimension(_) | Param::FiberRegion { .. } => None,
                 })
                 .collect(),
         };
@@ -665,7 +758,7 @@ pub fn report_md(r: &OptimizeReport, study: &Study) -> String {
             .count();
         let fiber = c.variables == ["fiber_deg"];
         let verdict = match (fiber, spec.sweep_deg >= 25.0, best.divergence_eliminated) {
-            (false, _, _) => "(ply angles: see the design)".to_string(),
+            (false, _, _) => "(per-region or ply angles: see the design)".to_string(),
             (true, false, _) => "(Λ < 25°: no claim)".to_string(),
             (true, true, true) => "divergence eliminated: no maximum to place".to_string(),
             (true, true, false) if (15.0..=20.0).contains(&best.x[0]) => "holds".to_string(),

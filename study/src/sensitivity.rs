@@ -7,6 +7,8 @@
 //!   parameters   fiber_deg     the case's fiber angle theta (every ply that follows it, with
 //!                              its slope d angle / d theta of the layup: +1, -1 or 0)
 //!                ply<k>_deg    the angle of ply k alone (1-based, thesis ply order)
+//!                fiber_deg_r<j>_of_<n>  the fiber angle of spanwise region j of n (equal runs
+//!                              of bays from the root)
 //!                t_ply_in, t_skin_al_in, t_spar_web_in, t_rib_web_in, a_spar_cap_in2,
 //!                a_rib_cap_in2 the generator's member sizes (per inch, per in^2): each element
 //!                              whose property moves is a cubic in the size (membrane, shear
@@ -59,6 +61,14 @@ pub enum Param {
     PlyDeg(usize),
     /// A member size of the generated wing (an entry of [`DIMENSIONS`]; model length units).
     Dimension(&'static str),
+    /// The fiber angle of spanwise region `region` (0-based) of `of` equal runs of bays from
+    /// the root (deg): `fiber_deg_r<region+1>_of_<of>`.
+    FiberRegion {
+        /// The region (0-based).
+        region: usize,
+        /// The number of regions.
+        of: usize,
+    },
 }
 
 impl Param {
@@ -70,6 +80,11 @@ impl Param {
         if let Some(d) = DIMENSIONS.iter().find(|d| **d == name) {
             return Some(Param::Dimension(d));
         }
+        if let Some(rest) = name.strip_prefix("fiber_deg_r") {
+            let (j, n) = rest.split_once("_of_")?;
+            let (j, n): (usize, usize) = (j.parse().ok()?, n.parse().ok()?);
+            return (j >= 1 && j <= n).then_some(Param::FiberRegion { region: j - 1, of: n });
+        }
         let k: usize = name.strip_prefix("ply")?.strip_suffix("_deg")?.parse().ok()?;
         (k >= 1).then_some(Param::PlyDeg(k - 1))
     }
@@ -79,18 +94,41 @@ impl Param {
         format!("dq_psi_d_{name}")
     }
 
-    /// The ply angles' change per unit parameter (deg/deg), `None` where the case has no such
-    /// parameter (aluminum skins, a ply beyond the layup).
-    fn slopes(self, c: &CaseSpec) -> Option<Vec<f64>> {
+    /// The ply angles' change per unit parameter (deg/deg) in each of `n_bays` bays, `None`
+    /// where the case has no such parameter (aluminum skins, a ply beyond the layup, a fiber
+    /// angle of a layup of fixed plies).
+    fn slopes(self, c: &CaseSpec, n_bays: usize) -> Option<Vec<Vec<f64>>> {
         let theta = c.fiber_deg.unwrap_or(0.0);
         let base = c.layup.angles(theta)?;
+        // the layup's change per degree of its fiber angle (affine: +1, -1 or 0 per ply)
+        let fiber = || -> Option<Vec<f64>> {
+            c.fiber_deg?;
+            let up = c.layup.angles(theta + 1.0)?;
+            Some(up.iter().zip(&base).map(|(a, b)| a - b).collect())
+        };
         match self {
             Param::FiberDeg => {
-                c.fiber_deg?;
-                let up = c.layup.angles(theta + 1.0)?;
-                Some(up.iter().zip(&base).map(|(a, b)| a - b).collect())
+                let f = fiber()?;
+                Some(vec![f; n_bays])
             }
-            Param::PlyDeg(k) => (k < base.len()).then(|| (0..base.len()).map(|i| f64::from(i == k)).collect()),
+            Param::FiberRegion { region, of } => {
+                let f = fiber()?;
+                let zero = vec![0.0; f.len()];
+                Some(
+                    (0..n_bays)
+                        .map(|k| {
+                            if crate::expand::region_of(k, n_bays, of) == region {
+                                f.clone()
+                            } else {
+                                zero.clone()
+                            }
+                        })
+                        .collect(),
+                )
+            }
+            Param::PlyDeg(k) => {
+                (k < base.len()).then(|| vec![(0..base.len()).map(|i| f64::from(i == k)).collect(); n_bays])
+            }
             Param::Dimension(_) => None,
         }
     }
@@ -120,9 +158,9 @@ fn dimension_form(
     if !(p0.is_finite() && p0 > 0.0) {
         return Err(format!("sensitivity: {name} = {p0}: a positive size is needed"));
     }
-    let skin = match c.layup.angles(c.fiber_deg.unwrap_or(0.0)) {
-        None => wingdiv_core::generate::bannerman::Skin::Aluminum,
-        Some(a) => wingdiv_core::generate::bannerman::Skin::Plies(a),
+    let skin = match &study.source {
+        crate::ModelSource::Thesis(t) => c.skin(t.n_bays as usize),
+        _ => wingdiv_core::generate::bannerman::Skin::Aluminum,
     };
     // nodes s_j of the cubic, and the check point
     const NODES: [f64; 4] = [1.0, 1.25, 1.5, 1.75];
@@ -226,15 +264,21 @@ fn stiffness_form(
     if let Param::Dimension(name) = p {
         return dimension_form(study, c, name, model, structure, a, b, note);
     }
-    let Some(slopes) = p.slopes(c) else {
+    let n_bays = match &study.source {
+        crate::ModelSource::Thesis(t) => t.n_bays as usize,
+        _ => return Ok(None),
+    };
+    let Some(slopes) = p.slopes(c, n_bays) else {
         return Ok(None);
     };
-    let theta = c.fiber_deg.unwrap_or(0.0);
-    let Some(base) = c.layup.angles(theta) else {
-        return Ok(None);
-    };
-    let moved: Vec<f64> = base.iter().zip(&slopes).map(|(a, s)| a + s).collect();
-    let other = crate::case::thesis_wing(study, c, wingdiv_core::generate::bannerman::Skin::Plies(moved))?;
+    let base = c.skin(n_bays);
+    let moved: Vec<Vec<f64>> = (0..n_bays)
+        .map(|k| {
+            let b = base.bay_angles(k).unwrap_or(&[]);
+            b.iter().zip(&slopes[k]).map(|(a, s)| a + s).collect()
+        })
+        .collect();
+    let other = crate::case::thesis_wing(study, c, wingdiv_core::generate::bannerman::Skin::Bays(moved))?;
     let weights = trig_derivative_weights();
     let mut form = 0.0;
     for (id, card) in &model.elements {

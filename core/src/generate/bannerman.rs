@@ -37,6 +37,26 @@ pub enum Skin {
     /// is the ply's fibre angle from the spar axis in degrees, positive toward the leading
     /// edge.
     Plies(Vec<f64>),
+    /// Stacked composite plies whose angles change along the span: one ply list per bay
+    /// (root first; every list as long), each as in [`Skin::Plies`]. Spanwise regions of a
+    /// tailored skin.
+    Bays(Vec<Vec<f64>>),
+}
+
+impl Skin {
+    /// The ply angles of bay `k` (`None` for aluminum).
+    pub fn bay_angles(&self, k: usize) -> Option<&[f64]> {
+        match self {
+            Skin::Aluminum => None,
+            Skin::Plies(a) => Some(a),
+            Skin::Bays(b) => b.get(k).or(b.last()).map(Vec::as_slice),
+        }
+    }
+
+    /// The number of plies (0 for aluminum).
+    pub fn n_plies(&self) -> usize {
+        self.bay_angles(0).map_or(0, <[f64]>::len)
+    }
 }
 
 /// The skin element.
@@ -502,10 +522,18 @@ impl BannermanWing {
                 }
                 v.push(self.aluminum_skin_card(dims));
             }
-            Skin::Plies(angles) => {
-                for (p, theta) in angles.iter().enumerate() {
-                    for (eid, g) in &skins {
-                        let th = self.material_angle_deg(pos(g[0]), pos(g[1]), *theta);
+            Skin::Plies(_) | Skin::Bays(_) => {
+                let n_plies = self.skin.n_plies();
+                for p in 0..n_plies {
+                    for (k, (eid, g)) in skins.iter().enumerate() {
+                        // skins: the upper skin's bays, then the lower skin's
+                        let theta = self
+                            .skin
+                            .bay_angles(k % nb as usize)
+                            .and_then(|a| a.get(p))
+                            .copied()
+                            .unwrap_or(0.0);
+                        let th = self.material_angle_deg(pos(g[0]), pos(g[1]), theta);
                         let eid = 1000 * (p as u32 + 1) + eid;
                         v.push(c(
                             skin_card,
@@ -513,7 +541,7 @@ impl BannermanWing {
                         ));
                     }
                 }
-                v.extend(self.ply_property_cards(dims, angles.len()));
+                v.extend(self.ply_property_cards(dims, n_plies));
             }
         }
         for k in 0..nb {
@@ -643,17 +671,22 @@ impl BannermanWing {
                 }
                 v.push(self.aluminum_skin_card(dims));
             }
-            Skin::Plies(angles) => {
-                for theta in angles {
-                    let th = self.material_angle_deg(edge, streamwise, *theta);
-                    for q in &skins {
+            Skin::Plies(_) | Skin::Bays(_) => {
+                let n_plies = self.skin.n_plies();
+                // skins: per skin (upper, lower), span rows a, chord columns b; bay = a / ss
+                let per_skin = ((nr - 1) * (nc - 1)) as usize;
+                for p in 0..n_plies {
+                    for (k, q) in skins.iter().enumerate() {
+                        let bay = ((k % per_skin) / (nc - 1) as usize) / ss as usize;
+                        let theta = self.skin.bay_angles(bay).and_then(|a| a.get(p)).copied().unwrap_or(0.0);
+                        let th = self.material_angle_deg(edge, streamwise, theta);
                         v.push(c(
                             skin_card,
                             vec![i(next()), i(1), i(q[0]), i(q[1]), i(q[2]), i(q[3]), r(th)],
                         ));
                     }
                 }
-                v.extend(self.ply_property_cards(dims, angles.len()));
+                v.extend(self.ply_property_cards(dims, n_plies));
             }
         }
         let spars: Vec<u32> = (0..dims.n_spars).map(|m| m * cs).collect();
@@ -753,7 +786,19 @@ impl BannermanWing {
 
     /// The model with the given dimensions; impossible dimensions are an error listing each.
     pub fn model_with(&self, dims: &WingDimensions) -> Result<Model, ModelError> {
-        let problems = dims.problems();
+        let mut problems = dims.problems();
+        if let Skin::Bays(b) = &self.skin {
+            if b.len() != dims.n_bays as usize {
+                problems.push(format!(
+                    "{} ply lists for {} bays: give one per bay",
+                    b.len(),
+                    dims.n_bays
+                ));
+            }
+            if b.iter().any(|l| l.len() != b[0].len() || l.is_empty()) {
+                problems.push("the bays' ply lists differ in length: every bay needs the same number of plies".into());
+            }
+        }
         ModelError::collect(
             problems
                 .into_iter()

@@ -486,3 +486,48 @@ fn mass_model_is_the_members_weight_over_g() {
         }
     }
 }
+
+/// A skin by bay (`Skin::Bays`): with every bay's plies equal it is the uniform skin card for
+/// card (both layouts); a bay's angles reach only that bay's elements; a list per bay is
+/// required, each as long.
+#[test]
+fn skin_by_bay_is_the_uniform_skin_when_the_bays_agree() {
+    use wingdiv_core::generate::bannerman::WingDimensions;
+    for dims in [
+        WingDimensions::default(),
+        WingDimensions {
+            span_subdiv: 2,
+            chord_subdiv: 2,
+            ..Default::default()
+        },
+    ] {
+        let wing = |skin: Skin| BannermanWing {
+            sweep_deg: 30.0,
+            skin,
+            ..Default::default()
+        };
+        let uniform = wing(Skin::Plies(layup(2, 20.0))).cards_with(&dims);
+        let bays = wing(Skin::Bays(vec![layup(2, 20.0); 6])).cards_with(&dims);
+        assert_eq!(uniform, bays);
+        let mut tip = vec![layup(2, 20.0); 6];
+        tip[5][0] = 35.0;
+        let moved = wing(Skin::Bays(tip)).cards_with(&dims);
+        let changed = uniform.iter().zip(&moved).filter(|(a, b)| a != b).count();
+        // ply 1 of the tip bay, upper and lower skins: 2 elements per bay on the thesis
+        // layout, 2 x (span_subdiv x chord_subdiv) refined
+        let per_bay = 2 * (dims.span_subdiv * dims.chord_subdiv) as usize;
+        assert_eq!(changed, per_bay, "{:?}", dims.span_subdiv);
+        let e = wing(Skin::Bays(vec![layup(2, 20.0); 5]))
+            .model_with(&dims)
+            .expect_err("refused")
+            .to_string();
+        assert!(e.contains("5 ply lists for 6 bays"), "{e}");
+        let mut ragged = vec![layup(2, 20.0); 6];
+        ragged[2].pop();
+        let e = wing(Skin::Bays(ragged))
+            .model_with(&dims)
+            .expect_err("refused")
+            .to_string();
+        assert!(e.contains("differ in length"), "{e}");
+    }
+}

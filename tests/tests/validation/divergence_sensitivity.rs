@@ -173,6 +173,59 @@ fn member_size_sensitivities_match_central_differences() {
     eprintln!("worst relative difference {worst:.1e}");
 }
 
+/// Per-region fiber angles (`fiber_deg_r<j>_of_3`: the root, middle and tip thirds of the
+/// span) of case 1 and case 2 (θ = 20, Λ = 30): against Richardson central differences of a
+/// region's angle alone (the design as `wingdiv optimize` builds it), to 1e-6 of the larger of
+/// the region's and the whole skin's derivative (measured 2e-8 at most), and their sum against
+/// `fiber_deg` (the three regions together are the whole skin: equal to round-off, 1e-12).
+#[test]
+fn region_sensitivities_match_central_differences_and_sum_to_the_fiber_angle() {
+    let names: Vec<String> = (1..=3).map(|j| format!("fiber_deg_r{j}_of_3")).collect();
+    let head = HEAD.replace(
+        "sensitivities = [\"fiber_deg\", \"ply1_deg\", \"ply9_deg\"]",
+        &format!(
+            "sensitivities = [\"fiber_deg\", {}]",
+            names.iter().map(|n| format!("{n:?}")).collect::<Vec<_>>().join(", ")
+        ),
+    );
+    let s = Study::parse(
+        &format!("{head}[[cases]]\nlayup = [\"case1\", \"case2\"]\nskin_element = \"cquad2\"\nsweep_deg = 30\nfiber_deg = 20\n"),
+        "r.toml",
+        std::path::Path::new("."),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let results = run(&s, &RunOptions::default(), &mut ()).results;
+    for (r, spec) in results.iter().zip(&s.cases) {
+        let d = |n: &str| r.sensitivities[&format!("dq_psi_d_{n}")].expect("a derivative");
+        let sum: f64 = names.iter().map(|n| d(n)).sum();
+        assert!(
+            (sum - d("fiber_deg")).abs() <= 1e-12 * d("fiber_deg").abs(),
+            "{}: {sum} vs {}",
+            r.case,
+            d("fiber_deg")
+        );
+        for (j, n) in names.iter().enumerate() {
+            let q = |dx: f64| {
+                let mut c = spec.clone();
+                c.region_fiber_deg = (0..3).map(|k| 20.0 + if k == j { dx } else { 0.0 }).collect();
+                let out = wingdiv_study::run_case(&s, &c);
+                out.q_psi.unwrap_or_else(|| panic!("{}: {:?}", r.case, out.error))
+            };
+            let (h1, h2) = (0.01, 0.02);
+            let reference = (4.0 * (q(h1) - q(-h1)) / (2.0 * h1) - (q(h2) - q(-h2)) / (2.0 * h2)) / 3.0;
+            // relative to the larger of the region's and the whole skin's derivative: a
+            // region's may be small, and the differences' round-off is absolute
+            let rel = (d(n) - reference).abs() / reference.abs().max(d("fiber_deg").abs());
+            eprintln!(
+                "{} {n}: adjoint {:.10e}, central differences {reference:.10e}, rel {rel:.1e}",
+                r.case,
+                d(n)
+            );
+            assert!(rel < 1e-6, "{} {n}: {} vs {reference} ({rel:.2e})", r.case, d(n));
+        }
+    }
+}
+
 #[test]
 fn sensitivities_are_empty_where_they_do_not_apply_and_named_in_the_table() {
     let r = results(

@@ -119,3 +119,51 @@ fn optimize_table_errors_name_their_line() {
         parse(&bad)
     );
 }
+
+/// Per-region designs (`examples/optimize_regions.toml`: root, middle and tip thirds, each
+/// with its own θ, neighbours at most 15 deg apart) on case 2 at Λ = 35: the limit holds at
+/// the optimum (SLSQP's constraints, to 1e-6 deg), and the optimum is at least the one-angle
+/// optimum (the uniform designs are among the region designs and the starts are uniform).
+#[test]
+fn region_optimum_respects_the_change_limit_and_beats_one_angle() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/optimize_regions.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let one_case = |t: &str| {
+        t.replace("layup = [\"case1\", \"case2\"]", "layup = \"case2\"")
+            .replace("sweep_deg = [0, 15, 25, 35, 45]", "sweep_deg = 35")
+    };
+    let regions = Study::parse(&one_case(&text), "r.toml", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let uniform_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/optimize_fiber.toml");
+    let uniform_text =
+        std::fs::read_to_string(&uniform_path).unwrap_or_else(|e| panic!("{}: {e}", uniform_path.display()));
+    let uniform = Study::parse(&one_case(&uniform_text), "u.toml", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((regions.cases.len(), uniform.cases.len()), (1, 1));
+    let best = |s: &Study| {
+        let r = optimize(s, false, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        let c = &r.cases[0];
+        c.runs[c.best.unwrap_or_else(|| panic!("{:?}", c.error))].clone()
+    };
+    let (r, u) = (best(&regions), best(&uniform));
+    eprintln!(
+        "regions θ = {:?}: U_D {:.3} ft/s (max change {:?} deg); one angle θ = {:?}: {:.3} ft/s",
+        r.x, r.capped_speed_fts, r.region_change_deg, u.x, u.capped_speed_fts
+    );
+    assert_eq!(r.x.len(), 3);
+    assert!(
+        r.region_change_deg.is_some_and(|d| d <= 15.0 + 1e-6),
+        "{:?}",
+        r.region_change_deg
+    );
+    assert!(
+        r.capped_speed_fts >= u.capped_speed_fts * (1.0 - 1e-6),
+        "{} < {}",
+        r.capped_speed_fts,
+        u.capped_speed_fts
+    );
+    // regions without variables = ["fiber_deg"] are refused with their line
+    let bad = text.replace("variables = [\"fiber_deg\"]", "variables = [\"ply1_deg\"]");
+    let e = Study::parse(&bad, "r.toml", Path::new("."))
+        .expect_err("refused")
+        .to_string();
+    assert!(e.contains("per-region designs take variables"), "{e}");
+}

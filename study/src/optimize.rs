@@ -609,6 +609,14 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
         .as_ref()
         .ok_or("the study file has no [optimize] table")?;
     let vars: Vec<Param> = o.variables.iter().filter_map(|n| Param::parse(n)).collect();
+    if let crate::ModelSource::Thesis(t) = &study.source
+        && o.regions > t.n_bays as usize
+    {
+        return Err(format!(
+            "[optimize] regions = {}: the wing has {} bays; at most one region per bay",
+            o.regions, t.n_bays
+        ));
+    }
     // The study as evaluated: the sensitivities of the variables, nothing else.
     let mut s = study.clone();
     s.sensitivities = o.variables.clone();

@@ -166,4 +166,7 @@ fn region_optimum_respects_the_change_limit_and_beats_one_angle() {
         .expect_err("refused")
         .to_string();
     assert!(e.contains("per-region designs take variables"), "{e}");
+    let many = Study::parse(&text.replace("regions = 3 ", "regions = 7 "), "r.toml", Path::new(".")).expect("parses");
+    let e = optimize(&many, false, &mut |_| {}).expect_err("refused");
+    assert!(e.contains("regions = 7") && e.contains("6 bays"), "{e}");
 }

@@ -572,8 +572,12 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
         Ok((s, x, _)) => (format!("{s:?}"), x),
         Err((s, x, _)) => (format!("{s:?}"), x),
     };
-    // The design reached, evaluated once more for its numbers and its KKT check.
-    let last = evaluate(study, c, vars, o, &x);
+    // The design reached: SLSQP returns one it evaluated (its best), whose numbers and
+    // gradient are in the history; evaluated once more only if it is not there.
+    let last = match data.history.iter().rev().find(|e| e.x == x) {
+        Some(e) => Ok(e.clone()),
+        None => evaluate(study, c, vars, o, &x),
+    };
     let (speed, q, capped, pg) = match &last {
         Ok(e) => (
             e.speed_fts,

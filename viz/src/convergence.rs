@@ -44,16 +44,13 @@ pub fn write_convergence(
         }],
         top_label: None,
     };
-    draw::ensure_font()?;
-    let svg_path = dir.join(format!("{stem}.svg"));
-    let text = draw::svg(&chart)?;
-    wingdiv_core::fsio::write_atomic(&svg_path, text.as_bytes()).map_err(|e| e.to_string())?;
-    let png_path = dir.join(format!("{stem}.png"));
-    let tmp = wingdiv_core::fsio::temp_path(&png_path);
-    if let Err(e) = draw::png(&chart, &tmp) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e);
-    }
-    wingdiv_core::fsio::commit_temp(&tmp, &png_path).map_err(|e| e.to_string())?;
-    Ok(vec![svg_path, png_path])
+    draw::write_svg_png(dir, stem, chart.size(), |r| figure(r, &chart), |r| figure(r, &chart))
+}
+
+fn figure<DB: plotters::prelude::DrawingBackend>(
+    root: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    chart: &Chart,
+) -> Result<(), String> {
+    draw::draw(root, chart)?;
+    root.present().map_err(|e| e.to_string())
 }

@@ -285,5 +285,5 @@ fn a_repeated_root_is_detected() {
     };
     let s = root_separation(&apart, 2.0);
     // 1/2.5 vs 1/2: 0.2 relative; the complex pair 1/(2 + 0.3 i) is 0.148 away
-    assert!((s - (0.3f64 / (4.0f64 + 0.09).sqrt()) / 1.0).abs() < 1e-12, "{s}");
+    assert!((s - 0.3f64 / (4.0f64 + 0.09).sqrt()).abs() < 1e-12, "{s}");
 }

@@ -50,6 +50,30 @@ impl std::fmt::Debug for McapObserver {
     }
 }
 
+/// Add each `(topic, schema name, JSON Schema)` as a schema and a JSON channel; the channel
+/// ids by topic. `tmp` names the file in errors.
+pub(super) fn register_channels<W: std::io::Write + std::io::Seek>(
+    writer: &mut mcap::Writer<W>,
+    list: Vec<(&'static str, &'static str, serde_json::Value)>,
+    tmp: &Path,
+) -> Result<BTreeMap<&'static str, u16>, VizError> {
+    let mut channels = BTreeMap::new();
+    for (topic, name, schema) in list {
+        let data = serde_json::to_vec(&schema).map_err(|source| VizError::Json {
+            path: tmp.to_path_buf(),
+            source,
+        })?;
+        let sid = writer
+            .add_schema(name, "jsonschema", &data)
+            .map_err(|e| io_error(tmp, e))?;
+        let cid = writer
+            .add_channel(sid, topic, "json", &BTreeMap::new())
+            .map_err(|e| io_error(tmp, e))?;
+        channels.insert(topic, cid);
+    }
+    Ok(channels)
+}
+
 pub(super) fn io_error(path: &Path, what: impl std::fmt::Display) -> VizError {
     VizError::Io {
         path: path.to_path_buf(),
@@ -133,20 +157,7 @@ impl McapObserver {
             .library(format!("wingdiv {} (mcap 0.25)", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::new(file))
             .map_err(|e| io_error(&tmp, e))?;
-        let mut channels = BTreeMap::new();
-        for (topic, name, schema) in schemas() {
-            let data = serde_json::to_vec(&schema).map_err(|source| VizError::Json {
-                path: tmp.clone(),
-                source,
-            })?;
-            let sid = writer
-                .add_schema(name, "jsonschema", &data)
-                .map_err(|e| io_error(&tmp, e))?;
-            let cid = writer
-                .add_channel(sid, topic, "json", &BTreeMap::new())
-                .map_err(|e| io_error(&tmp, e))?;
-            channels.insert(topic, cid);
-        }
+        let channels = register_channels(&mut writer, schemas(), &tmp)?;
         for (name, entries) in &self.metadata {
             writer
                 .write_metadata(&mcap::records::Metadata {

@@ -8,7 +8,7 @@
 //! optimisation gives the same messages at the same times. Each channel carries the JSON Schema of its messages.
 
 use super::PROFILE;
-use super::observer::io_error;
+use super::observer::{io_error, register_channels};
 use crate::{VizError, commit_temp, temp_path};
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -129,18 +129,7 @@ pub fn write_optimize_recording(path: &Path, records: &[OptimizeRecord]) -> Resu
             .library(format!("wingdiv {} (mcap 0.25)", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::new(file))
             .map_err(|e| io_error(&tmp, e))?;
-        let mut channels = BTreeMap::new();
-        for (topic, name, schema) in optimize_schemas() {
-            let data = serde_json::to_vec(&schema).map_err(|source| VizError::Json {
-                path: tmp.clone(),
-                source,
-            })?;
-            let sid = w.add_schema(name, "jsonschema", &data).map_err(|e| io_error(&tmp, e))?;
-            let cid = w
-                .add_channel(sid, topic, "json", &BTreeMap::new())
-                .map_err(|e| io_error(&tmp, e))?;
-            channels.insert(topic, cid);
-        }
+        let channels = register_channels(&mut w, optimize_schemas(), &tmp)?;
         let mut sequences: BTreeMap<&str, u32> = BTreeMap::new();
         for (t, r) in records.iter().enumerate() {
             let (topic, data) = match r {

@@ -7,6 +7,7 @@
 
 use crate::dofmap::DofMap;
 use crate::element::{Element, MassKind, MatrixFrame};
+use crate::ids::NodeId;
 use crate::model::Geometry;
 use nalgebra::{DMatrix, Matrix3};
 use rayon::prelude::*;
@@ -307,18 +308,26 @@ fn rotate_to_nodal_frames(rots: &[Option<Matrix3<f64>>], k: &mut DMatrix<f64>) {
     k.copy_from(&out);
 }
 
-/// `a^T K_e b`: the bilinear form of one element's stiffness (in its nodes' displacement
-/// frames, as assembled) with two f-set vectors of `map` (the element's g DOFs through the
-/// map's constraint terms). Sensitivities contract element derivative matrices this way,
-/// without assembling them.
-pub fn element_stiffness_form(map: &DofMap, geometry: &Geometry, e: &dyn Element, a: &[f64], b: &[f64]) -> f64 {
-    if !e.has_stiffness() {
-        return 0.0;
-    }
+/// One element's matrix of `kind` in its nodes' displacement frames, as the assembler
+/// scatters it (`None`: the element has none of that kind). Sensitivities build element
+/// derivative matrices from these.
+pub fn element_matrix_in_frames(geometry: &Geometry, e: &dyn Element, kind: MatrixKind) -> Option<DMatrix<f64>> {
     let nodes = e.nodes();
     let n = 6 * nodes.len();
     let mut k = DMatrix::zeros(n, n);
-    e.stiffness(&mut k);
+    let present = match kind {
+        MatrixKind::Stiffness => {
+            if !e.has_stiffness() {
+                return None;
+            }
+            e.stiffness(&mut k);
+            true
+        }
+        MatrixKind::Mass(mk) => e.mass(mk, &mut k),
+    };
+    if !present {
+        return None;
+    }
     if e.frame() == MatrixFrame::Basic {
         let rots: Vec<Option<Matrix3<f64>>> = nodes
             .iter()
@@ -331,24 +340,62 @@ pub fn element_stiffness_form(map: &DofMap, geometry: &Geometry, e: &dyn Element
             .collect();
         rotate_to_nodal_frames(&rots, &mut k);
     }
-    let on_element = |v: &[f64]| -> Vec<f64> {
-        nodes
-            .iter()
-            .flat_map(|nd| {
-                let base = map.node_index(*nd).map(|i| 6 * i);
-                (0..6).map(move |d| base.map(|b| b + d))
+    Some(k)
+}
+
+/// The g-set index of each of an element's DOFs (6 per node, in node order; `None` for a
+/// node the map does not have).
+fn element_g_dofs<'a>(map: &'a DofMap, nodes: &'a [NodeId]) -> impl Iterator<Item = Option<usize>> + 'a {
+    nodes.iter().flat_map(move |nd| {
+        let base = map.node_index(*nd).map(|i| 6 * i);
+        (0..6).map(move |d| base.map(|b| b + d))
+    })
+}
+
+/// An f-set vector `v` on the DOFs of an element with `nodes` (through the map's constraint
+/// terms), in the order of [`element_matrix_in_frames`].
+pub fn gather_element(map: &DofMap, nodes: &[NodeId], v: &[f64]) -> Vec<f64> {
+    element_g_dofs(map, nodes)
+        .map(|g| {
+            g.map_or(0.0, |g| {
+                map.terms(g)
+                    .iter()
+                    .map(|(f, c)| c * v.get(*f as usize).copied().unwrap_or(0.0))
+                    .sum()
             })
-            .map(|g| {
-                g.map_or(0.0, |g| {
-                    map.terms(g)
-                        .iter()
-                        .map(|(f, c)| c * v.get(*f as usize).copied().unwrap_or(0.0))
-                        .sum()
-                })
-            })
-            .collect()
+        })
+        .collect()
+}
+
+/// Add an element-DOF vector `ve` (order of [`element_matrix_in_frames`]) into the f-set
+/// vector `out`: the transpose of [`gather_element`].
+pub fn scatter_element(map: &DofMap, nodes: &[NodeId], ve: &[f64], out: &mut [f64]) {
+    for (g, v) in element_g_dofs(map, nodes).zip(ve) {
+        if let Some(g) = g {
+            for &(f, c) in map.terms(g) {
+                if let Some(o) = out.get_mut(f as usize) {
+                    *o += c * v;
+                }
+            }
+        }
+    }
+}
+
+/// `a^T K_e b`: the bilinear form of one element's stiffness (in its nodes' displacement
+/// frames, as assembled) with two f-set vectors of `map` (the element's g DOFs through the
+/// map's constraint terms). Sensitivities contract element derivative matrices this way,
+/// without assembling them.
+pub fn element_stiffness_form(map: &DofMap, geometry: &Geometry, e: &dyn Element, a: &[f64], b: &[f64]) -> f64 {
+    let Some(k) = element_matrix_in_frames(geometry, e, MatrixKind::Stiffness) else {
+        return 0.0;
     };
-    let (ae, be) = (on_element(a), on_element(b));
-    let kb = &k * nalgebra::DVector::from_vec(be);
+    element_form(map, e.nodes(), &k, a, b)
+}
+
+/// `a^T G^T k G b`: the bilinear form of an element-DOF matrix `k` (a stiffness, a mass or a
+/// derivative of one) with two f-set vectors.
+pub fn element_form(map: &DofMap, nodes: &[NodeId], k: &DMatrix<f64>, a: &[f64], b: &[f64]) -> f64 {
+    let (ae, be) = (gather_element(map, nodes, a), gather_element(map, nodes, b));
+    let kb = k * nalgebra::DVector::from_vec(be);
     ae.iter().zip(kb.iter()).map(|(x, y)| x * y).sum()
 }

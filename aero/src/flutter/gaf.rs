@@ -151,6 +151,44 @@ impl GafTable {
     }
 }
 
+impl GafTable {
+    /// `dQ_hh/dk` of the table's interpolation (linear: the slope of the segment `at` uses,
+    /// the one to the right at a listed `k`; spline: the derivative of the spline of `Re Q`
+    /// and of `Im Q / k`).
+    pub fn dk(&self, k: f64) -> DMatrix<C64> {
+        let n = self.ks.len();
+        if n == 1 {
+            return DMatrix::zeros(self.n(), self.n());
+        }
+        match (&self.spline, self.interpolation) {
+            (Some(inv), Interpolation::Spline) => {
+                let b = DVector::from_fn(n + 1, |i, _| if i < n { basis(k, self.ks[i]) } else { 1.0 });
+                let db = DVector::from_fn(n + 1, |i, _| {
+                    if i < n {
+                        let ki = self.ks[i];
+                        3.0 * (k - ki) * (k - ki).abs() + 3.0 * (k + ki).powi(2)
+                    } else {
+                        0.0
+                    }
+                });
+                let w = inv.transpose() * b;
+                let dw = inv.transpose() * db;
+                let mut out = DMatrix::<C64>::zeros(self.n(), self.n());
+                for (j, q) in self.q.iter().enumerate() {
+                    let kj = self.ks[j];
+                    out.zip_apply(q, |o, v| *o += C64::new(v.re * dw[j], v.im / kj * (w[j] + k * dw[j])));
+                }
+                out
+            }
+            _ => {
+                let i = self.ks.partition_point(|&x| x <= k).clamp(1, n - 1);
+                let (k0, k1) = (self.ks[i - 1], self.ks[i]);
+                (&self.q[i] - &self.q[i - 1]).map(|v| v / (k1 - k0))
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -34,6 +34,7 @@
 //! directly from `det(K - q Q_R(0)) = 0` ([`divergence_pressures`]).
 
 pub mod gaf;
+pub mod sensitivity;
 pub mod strip;
 
 pub use gaf::{GafTable, Interpolation};
@@ -70,6 +71,12 @@ pub trait Aerodynamics {
     /// The smallest `k` at which `Q_I / k` is evaluated (the aerodynamic damping of a root
     /// at `k -> 0`): the smallest positive listed `k`.
     fn k_floor(&self) -> f64;
+    /// `dQ_hh/dk` (flutter sensitivities): an error unless the aerodynamics has it.
+    fn dq_dk(&self, k: f64) -> Result<DMatrix<C64>, FlutterError> {
+        Err(FlutterError::Input(format!(
+            "these aerodynamics have no derivative in k (at k = {k}); flutter sensitivities need a k table"
+        )))
+    }
 }
 
 impl Aerodynamics for GafTable {
@@ -78,6 +85,9 @@ impl Aerodynamics for GafTable {
     }
     fn k_floor(&self) -> f64 {
         self.ks.iter().copied().find(|k| *k > 0.0).unwrap_or(1e-4)
+    }
+    fn dq_dk(&self, k: f64) -> Result<DMatrix<C64>, FlutterError> {
+        Ok(self.dk(k))
     }
 }
 

@@ -65,7 +65,7 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
                 points: r
                     .history
                     .iter()
-                    .map(|e| (e.evaluation as f64, e.capped_speed_fts))
+                    .map(|e| (e.evaluation as f64, e.objective_fts))
                     .collect(),
             })
             .collect();
@@ -76,17 +76,23 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
             .fold(0.0, f64::max);
         let limit = report.speed_limit_fts;
         let near = top >= limit / 3.0;
+        let both = report.objective == wingdiv_study::optimize::Objective::DivergenceAndFlutter;
         written.extend(
             write_convergence(
                 &out,
                 &format!("convergence_{i}"),
                 &format!("SLSQP convergence: {}", c.case),
                 &format!(
-                    "variables {}; U_D capped at the speed limit, {limit:.0} ft/s{}",
+                    "variables {}; {} capped at the speed limit, {limit:.0} ft/s{}",
                     c.variables.join(", "),
+                    if both { "the lower of U_D and U_F" } else { "U_D" },
                     if near { " (line)" } else { "" }
                 ),
-                "min(U_D, U_limit) (ft/s)",
+                if both {
+                    "min(U_D, U_F, U_limit) (ft/s)"
+                } else {
+                    "min(U_D, U_limit) (ft/s)"
+                },
                 &runs,
                 near.then_some(limit),
             )
@@ -96,7 +102,7 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     for c in &report.cases {
         match c.best.and_then(|b| c.runs.get(b)) {
             Some(r) => println!(
-                "{}: {} = {:?} deg, U_D {}{}",
+                "{}: {} = {:?} deg, U_D {}{}{}",
                 c.case,
                 c.variables.join(", "),
                 r.x.iter().map(|v| (v * 1e3).round() / 1e3).collect::<Vec<_>>(),
@@ -105,6 +111,14 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
                     format!(" (divergence eliminated up to {:.0} ft/s)", report.speed_limit_fts)
                 } else {
                     String::new()
+                },
+                match r.flutter_free {
+                    None => String::new(),
+                    Some(true) => format!(", no flutter up to {:.0} ft/s", report.speed_limit_fts),
+                    Some(false) => format!(
+                        ", U_F {}",
+                        r.flutter_speed_fts.map_or("-".to_string(), |u| format!("{u:.1} ft/s"))
+                    ),
                 }
             ),
             None => println!("{}: {}", c.case, c.error.as_deref().unwrap_or("no run succeeded")),
@@ -131,6 +145,9 @@ fn records(r: &OptimizeReport) -> Vec<OptimizeRecord> {
                     speed_fts: e.speed_fts,
                     capped_speed_fts: e.capped_speed_fts,
                     gradient: e.gradient.clone(),
+                    flutter_speed_fts: e.flutter_speed_fts,
+                    flutter_gradient: e.flutter_gradient.clone(),
+                    objective_fts: e.objective_fts,
                 }));
             }
             out.push(OptimizeRecord::Run(OptimizeRunMessage {
@@ -143,9 +160,13 @@ fn records(r: &OptimizeReport) -> Vec<OptimizeRecord> {
                 speed_fts: run.speed_fts,
                 capped_speed_fts: run.capped_speed_fts,
                 divergence_eliminated: run.divergence_eliminated,
+                flutter_speed_fts: run.flutter_speed_fts,
+                flutter_constraint_met: run.flutter_constraint_met,
+                objective_fts: run.objective_fts,
                 projected_gradient_norm: run.projected_gradient_norm,
                 evaluations: run.evaluations,
                 error: run.error.clone(),
+                stopped: run.stopped.clone(),
                 best: c.best == Some(si),
             }));
         }
@@ -167,7 +188,7 @@ fn record_rerun(path: &std::path::Path, r: &OptimizeReport) -> Result<()> {
                     ci,
                     si + 1,
                     e.evaluation,
-                    e.capped_speed_fts,
+                    e.objective_fts,
                     &c.variables,
                     &e.x,
                     e.mode.as_ref(),

@@ -179,7 +179,16 @@ fn blank_result(study: &Study, c: &CaseSpec) -> CaseResult {
         sensitivities: study
             .sensitivities
             .iter()
-            .map(|n| (crate::sensitivity::Param::column(n), None))
+            .flat_map(|n| {
+                let flutter = study.flutter.is_some().then(|| {
+                    [
+                        crate::sensitivity::Param::flutter_speed_column(n),
+                        crate::sensitivity::Param::flutter_hz_column(n),
+                    ]
+                });
+                std::iter::once(crate::sensitivity::Param::column(n)).chain(flutter.into_iter().flatten())
+            })
+            .map(|k| (k, None))
             .collect(),
         sensitivity_note: None,
         error: None,
@@ -196,10 +205,11 @@ pub fn run_case(study: &Study, c: &CaseSpec) -> CaseResult {
 /// The key of the structure a case needs: cases with equal keys share one structure.
 pub(crate) fn structure_key(c: &CaseSpec) -> String {
     format!(
-        "{:?}|{}|{:?}|{}|{:?}",
+        "{:?}|{}|{:?}|{:?}|{}|{:?}",
         c.layup,
         c.sweep_deg.to_bits(),
         c.fiber_deg.map(f64::to_bits),
+        c.region_fiber_deg.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
         dash(&c.skin_element),
         c.params
             .iter()
@@ -265,8 +275,20 @@ pub(crate) fn run_group(
         .filter(|_| cases.iter().any(|c| c.flutter))
         .map(|f| crate::case_flutter::basis(&structure, f.modes));
     type FlutterKey = (String, u64, Option<SplineKind>);
-    let mut flutters: std::collections::BTreeMap<FlutterKey, Result<wingdiv_core::results::CaseFlutter, String>> =
-        Default::default();
+    type Solved = Result<
+        (
+            wingdiv_core::results::CaseFlutter,
+            crate::case_flutter::FlutterSensitivities,
+        ),
+        String,
+    >;
+    let mut flutters: std::collections::BTreeMap<FlutterKey, Solved> = Default::default();
+    // The element derivatives of the sensitivities, once for the group.
+    let derivatives = if study.sensitivities.is_empty() {
+        Ok((Vec::new(), None))
+    } else {
+        crate::sensitivity::all_element_derivatives(study, first, &cards, &structure)
+    };
     for c in cases {
         if stop() {
             return;
@@ -278,9 +300,11 @@ pub(crate) fn run_group(
         match entry {
             Err(e) => r.error = Some(e.clone()),
             Ok((rows, apf)) => {
-                if let Err(e) = solve_case(
-                    study, c, eigen, &structure, &cards, &lattice, rows, apf, &natural, &mut r,
-                ) {
+                if let Err(e) = derivatives
+                    .as_ref()
+                    .map_err(Clone::clone)
+                    .and_then(|d| solve_case(study, c, eigen, &structure, d, &lattice, rows, apf, &natural, &mut r))
+                {
                     r.error = Some(e);
                 } else if let (Some(f), Some(basis), true) = (&study.flutter, &flutter_basis, c.flutter) {
                     let key = (
@@ -291,6 +315,7 @@ pub(crate) fn run_group(
                     let solved = flutters
                         .entry(key)
                         .or_insert_with(|| {
+                            let derivs = derivatives.clone()?.0;
                             basis.as_ref().map_err(Clone::clone).and_then(|b| {
                                 crate::case_flutter::solve(
                                     study,
@@ -301,13 +326,26 @@ pub(crate) fn run_group(
                                     rows,
                                     b,
                                     computes_modes(study),
+                                    &derivs,
                                     &mut |_| {},
                                 )
                             })
                         })
                         .clone();
                     match solved {
-                        Ok(fl) => {
+                        Ok((fl, (values, note))) => {
+                            for (name, v) in values {
+                                r.sensitivities
+                                    .insert(crate::sensitivity::Param::flutter_speed_column(&name), v.map(|x| x.0));
+                                r.sensitivities
+                                    .insert(crate::sensitivity::Param::flutter_hz_column(&name), v.map(|x| x.1));
+                            }
+                            if let Some(n) = note {
+                                r.sensitivity_note = Some(match r.sensitivity_note.take() {
+                                    Some(d) => format!("{d}; {n}"),
+                                    None => n,
+                                });
+                            }
                             r.flutter_speed = fl.flutter.as_ref().map(|x| x.speed);
                             r.flutter_speed_fts = fl.flutter.as_ref().map(|x| x.speed_fts);
                             r.flutter_hz = fl.flutter.as_ref().map(|x| x.frequency_hz);
@@ -373,7 +411,7 @@ fn solve_case(
     c: &CaseSpec,
     eigen: &EigenMethod,
     structure: &Structure,
-    cards: &wingdiv_core::model::Model,
+    derivatives: &crate::sensitivity::Derivatives,
     lattice: &Lattice,
     rows: &SplineMatrix,
     angles_per_force: &Arc<nalgebra::DMatrix<f64>>,
@@ -412,7 +450,7 @@ fn solve_case(
     r.speed = Some(u_fts / study.fts_per_speed);
     if !study.sensitivities.is_empty() {
         let (values, note) =
-            crate::sensitivity::divergence(study, c, cards, structure, rows, &system, &roots, root.q, &root.mode)?;
+            crate::sensitivity::divergence(study, derivatives, structure, rows, &system, &roots, root.q, &root.mode)?;
         let psi_per_model = study.pa_per_pressure / 6894.757293168361;
         r.sensitivities = values
             .into_iter()

@@ -16,9 +16,10 @@ use crate::case::{box_corners, box_points, element_shapes, grid_shape};
 use crate::expand::CaseSpec;
 use crate::flutter::{ExactGaf, GafBuilder, Theory};
 use crate::flutter_file::{BoxSpline, StudyFlutter};
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 use std::collections::BTreeMap;
 use std::sync::Mutex;
+use wingdiv_aero::flutter::sensitivity::ModalDerivative;
 use wingdiv_aero::flutter::{
     Aerodynamics, Branch, Crossing, CrossingKind, GafTable, Interpolation, ModalSystem, PkOptions,
 };
@@ -31,17 +32,17 @@ use wingdiv_core::{MassKind, NodeId, Structure};
 #[derive(Debug, Clone)]
 pub(crate) struct FlutterBasis {
     /// Mode shapes (global DOF vectors).
-    phi: Vec<DVector<f64>>,
+    pub(crate) phi: Vec<DVector<f64>>,
     /// Generalized masses.
-    mass: Vec<f64>,
+    pub(crate) mass: Vec<f64>,
     /// Circular frequencies.
-    omega: Vec<f64>,
+    pub(crate) omega: Vec<f64>,
     /// Frequencies (Hz).
-    hz: Vec<f64>,
+    pub(crate) hz: Vec<f64>,
     /// The shapes as displacements (for the flutter mode on the grids).
-    shapes: Vec<wingdiv_core::Displacements>,
+    pub(crate) shapes: Vec<wingdiv_core::Displacements>,
     /// A mode that failed its residual check, noted.
-    notes: Vec<String>,
+    pub(crate) notes: Vec<String>,
 }
 
 /// The lowest `n` natural modes of `structure` (lumped mass); an error where the structure
@@ -113,8 +114,17 @@ pub(crate) fn spar_cap_grids(p: &crate::ThesisParams) -> Vec<NodeId> {
         .collect()
 }
 
+/// Flutter sensitivities by parameter name: `(dU_F/dp, df_F/dp)` in the study's speed unit
+/// and Hz per unit parameter (`None`: no flutter crossing, no such parameter, or no
+/// derivative), and why they are missing where they are.
+pub(crate) type FlutterSensitivities = (Vec<(String, Option<(f64, f64)>)>, Option<String>);
+
+/// Each requested parameter's element derivatives (`None`: the case has no such parameter).
+pub(crate) type ParamDerivatives = [(String, Option<Vec<crate::sensitivity::ElementDerivative>>)];
+
 /// Solve the flutter of case `c`: see the module documentation. `shape` draws the flutter
-/// mode on the grids (for the recordings). `lap` is told when each stage ends (`spline`:
+/// mode on the grids (for the recordings). `sens` asks for the flutter sensitivities of
+/// those parameters ([`crate::flutter_sensitivity`]). `lap` is told when each stage ends (`spline`:
 /// the flutter lattice and its spline; `gaf`: the Q_hh table; `pk`: the branches and
 /// crossings), for the benchmark's stage times.
 #[allow(clippy::too_many_arguments)]
@@ -127,8 +137,9 @@ pub(crate) fn solve(
     rows: &SplineMatrix,
     basis: &FlutterBasis,
     shape: bool,
+    sens: &ParamDerivatives,
     lap: &mut dyn FnMut(&'static str),
-) -> Result<CaseFlutter, String> {
+) -> Result<(CaseFlutter, FlutterSensitivities), String> {
     let settings = study
         .aero_settings
         .get(&f.aero)
@@ -204,7 +215,41 @@ pub(crate) fn solve(
     };
     let c_ref = ref_chord(f, lattice)?;
     let b = 0.5 * c_ref;
-    let (h_fp, h_cp, alpha) = GafBuilder::modal_motion(rows, lattice, &basis.phi);
+    // The mode derivatives of the parameters that have one (PK / PKNL on a k table only),
+    // as extra columns of the box motion.
+    let mut sens_note: Option<String> = None;
+    let differentiable = !f.method.is_k() && !f.exact_k;
+    if !sens.is_empty() && !differentiable {
+        sens_note = Some(
+            "flutter sensitivities: only the PK and PKNL methods on a k table are differentiated (not the K methods, \
+             nor exact_k = true): the dflutter columns are empty"
+                .into(),
+        );
+    }
+    let with: Vec<usize> = if differentiable {
+        (0..sens.len()).filter(|i| sens[*i].1.is_some()).collect()
+    } else {
+        Vec::new()
+    };
+    let derivs: Vec<&[crate::sensitivity::ElementDerivative]> =
+        with.iter().filter_map(|i| sens[*i].1.as_deref()).collect();
+    let moved = if derivs.is_empty() {
+        Vec::new()
+    } else {
+        match crate::flutter_sensitivity::basis_derivatives(structure, basis, &derivs) {
+            Ok(v) => v,
+            Err(e) => {
+                sens_note = Some(e);
+                Vec::new()
+            }
+        }
+    };
+    let n_modes = basis.phi.len();
+    let mut phi = basis.phi.clone();
+    for d in &moved {
+        phi.extend(d.phi.iter().cloned());
+    }
+    let (h_fp, h_cp, alpha) = GafBuilder::modal_motion(rows, lattice, &phi);
     lap("spline");
     let builder = GafBuilder {
         lattice,
@@ -220,6 +265,12 @@ pub(crate) fn solve(
         alpha,
     };
     let mut notes = basis.notes.clone();
+    let interpolation = if f.spline {
+        Interpolation::Spline
+    } else {
+        Interpolation::Linear
+    };
+    let mut dq_tables: Vec<GafTable> = Vec::new();
     let aero: Box<dyn Aerodynamics + '_> = if f.exact_k {
         Box::new(ExactGaf {
             builder: &builder,
@@ -227,16 +278,25 @@ pub(crate) fn solve(
             cache: Mutex::new(BTreeMap::new()),
         })
     } else {
-        let pairs =
+        let full =
             f.k.iter()
                 .map(|&k| builder.q(mach, k).map(|q| (k, q)))
                 .collect::<Result<Vec<_>, _>>()
                 .map_err(|e| format!("flutter: {} at M {mach}: {e}", f.aero))?;
-        let interpolation = if f.spline {
-            Interpolation::Spline
-        } else {
-            Interpolation::Linear
-        };
+        // Q_hh, and each parameter's dQ_hh = dPhi^T R Phi + Phi^T R dPhi from the blocks
+        let n = n_modes;
+        let pairs: Vec<(f64, DMatrix<C64>)> = full
+            .iter()
+            .map(|(k, q)| (*k, q.view((0, 0), (n, n)).into_owned()))
+            .collect();
+        for j in 0..moved.len() {
+            let o = n * (1 + j);
+            let dq = full
+                .iter()
+                .map(|(k, q)| (*k, q.view((o, 0), (n, n)) + q.view((0, o), (n, n))))
+                .collect();
+            dq_tables.push(GafTable::new(mach, dq, interpolation).map_err(|e| format!("flutter: {e}"))?);
+        }
         Box::new(GafTable::new(mach, pairs, interpolation).map_err(|e| format!("flutter: {e}"))?)
     };
     lap("gaf");
@@ -313,34 +373,75 @@ pub(crate) fn solve(
         }
     };
     let first = |kind: CrossingKind| crossings.iter().find(|x| x.kind == kind);
+    let mut values: Vec<(String, Option<(f64, f64)>)> = sens.iter().map(|(n, _)| (n.clone(), None)).collect();
+    if let (Some(x), false) = (first(CrossingKind::Flutter), moved.is_empty()) {
+        let diag = |v: &[f64]| DMatrix::from_fn(v.len(), v.len(), |i, j| if i == j { v[i] } else { 0.0 });
+        let params: Vec<ModalDerivative> = moved
+            .iter()
+            .zip(&dq_tables)
+            .map(|(d, t)| {
+                // the PK's viscous modal damping g omega_i m_i moves with omega_i and m_i
+                let damping: Vec<f64> = if f.damping > 0.0 {
+                    (0..n_modes)
+                        .map(|i| f.damping * (d.omega[i] * basis.mass[i] + basis.omega[i] * d.mass[i]))
+                        .collect()
+                } else {
+                    vec![0.0; n_modes]
+                };
+                ModalDerivative {
+                    mass: diag(&d.mass),
+                    damping: diag(&damping),
+                    stiffness: diag(&d.stiffness),
+                    gaf: t.at(x.k),
+                }
+            })
+            .collect();
+        match wingdiv_aero::flutter::sensitivity::crossing_derivatives(&sys, aero.as_ref(), x, rho, b, &params) {
+            Ok(d) => {
+                for (i, d) in with.iter().zip(d) {
+                    values[*i].1 = Some((d.velocity / per_speed, d.omega / (2.0 * std::f64::consts::PI)));
+                }
+            }
+            Err(e) => {
+                sens_note = Some(format!(
+                    "flutter sensitivities at U_F = {:.2} {}: {e}",
+                    x.velocity / per_speed,
+                    study.info.speed_unit
+                ))
+            }
+        }
+    }
     let drawn = if shape {
         first(CrossingKind::Flutter).map(|x| flutter_shape(structure, lattice, basis, &x.shape))
     } else {
         None
     };
-    Ok(CaseFlutter {
-        method: f.method.name().into(),
-        aero: f.aero.clone(),
-        mach,
-        density: rho,
-        ref_chord: c_ref,
-        natural_hz: basis.hz.clone(),
-        flutter: first(CrossingKind::Flutter).map(crossing),
-        divergence: first(CrossingKind::Divergence).map(crossing),
-        crossings: crossings.iter().map(crossing).collect(),
-        branches: branches
-            .iter()
-            .map(|b| FlutterBranch {
-                mode: b.mode,
-                speed: b.rows.iter().map(|r| r.velocity / per_speed).collect(),
-                damping: b.rows.iter().map(|r| r.damping).collect(),
-                frequency_hz: b.rows.iter().map(|r| r.frequency_hz).collect(),
-            })
-            .collect(),
-        notes,
-        shape: drawn,
-        stored: study.modes,
-    })
+    Ok((
+        CaseFlutter {
+            method: f.method.name().into(),
+            aero: f.aero.clone(),
+            mach,
+            density: rho,
+            ref_chord: c_ref,
+            natural_hz: basis.hz.clone(),
+            flutter: first(CrossingKind::Flutter).map(crossing),
+            divergence: first(CrossingKind::Divergence).map(crossing),
+            crossings: crossings.iter().map(crossing).collect(),
+            branches: branches
+                .iter()
+                .map(|b| FlutterBranch {
+                    mode: b.mode,
+                    speed: b.rows.iter().map(|r| r.velocity / per_speed).collect(),
+                    damping: b.rows.iter().map(|r| r.damping).collect(),
+                    frequency_hz: b.rows.iter().map(|r| r.frequency_hz).collect(),
+                })
+                .collect(),
+            notes,
+            shape: drawn,
+            stored: study.modes,
+        },
+        (values, sens_note),
+    ))
 }
 
 /// The structural flutter mode `u = sum_i phi_i z_i` on the grids, largest |u| 1.

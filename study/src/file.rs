@@ -30,7 +30,10 @@
 //! roots = 6                             # lowest roots kept per case
 //! export_bdf = false                    # write every case as a deck into dir/bdf
 //! sensitivities = []                    # e.g. ["fiber_deg", "ply3_deg"]: dq_psi_d_<name>
-//!                                       # (psi per degree) by the adjoint (crate::sensitivity)
+//!                                       # (psi per degree) by the adjoint (crate::sensitivity);
+//!                                       # with flutter also dflutter_speed_d_<name> (speed
+//!                                       # unit per degree) and dflutter_hz_d_<name> (Hz per
+//!                                       # degree) of the lowest flutter crossing
 //! flutter = false                       # flutter of every case: see the [flutter] table
 //!                                       # (crate::flutter_file) and results.csv's
 //!                                       # flutter_speed, flutter_speed_fts, flutter_hz

@@ -21,6 +21,7 @@ pub mod export;
 pub mod file;
 pub mod flutter;
 pub mod flutter_file;
+mod flutter_sensitivity;
 pub mod jobs;
 pub mod optimize;
 pub mod resume;
@@ -243,6 +244,7 @@ impl Study {
             optimize::Optimize::parse(
                 t.get_ref(),
                 file::speed_unit_fts(f.flight.speed_unit.get_ref()).unwrap_or(1.0),
+                flutter.as_ref(),
                 &mut problems,
             )
         });

@@ -15,17 +15,30 @@
 //!                               # region (equal runs of bays from the root), named
 //!                               # fiber_deg_r1_of_3, ...
 //! max_region_change = 15.0      # deg: |θ_r - θ_r+1| <= 15 between neighbouring regions
+//! objective = "divergence"      # maximise U_D (default), or "divergence_and_flutter": maximise
+//!                               # the lower of U_D and U_F (needs [flutter])
+//! min_flutter_speed = 1000.0    # the study's speed unit: the constraint U_F >= it (needs
+//!                               # [flutter]; a design without flutter below the speed limit
+//!                               # meets it)
 //! ```
 //! Every case of the study's `[[cases]]` is optimised on its own (a composite layup of the
 //! generated wing: its fiber angle, or its plies' angles with the rest of its layup fixed).
 //!
 //! ```text
 //!   objective  maximise min(U_D, U_limit) / U_limit     (U_D = sqrt(2 q_D / rho))
-//!   gradient   dU_D/dz = U_D / (2 q_D) dq_D/dz, dq_D/dz by the adjoint; 0 where capped
+//!              or min(U_D, U_F, U_limit) / U_limit: as the epigraph, maximise t subject to
+//!              t <= min(U_D, U_limit) / U_limit and t <= min(U_F, U_limit) / U_limit
+//!   flutter    U_F of the study's [flutter] analysis (no crossing up to the limit: U_F counts
+//!              as the limit; the velocities must reach it); min_flutter_speed adds
+//!              (U_min - min(U_F, U_limit)) / U_limit <= 0
+//!   gradient   dU_D/dz = U_D / (2 q_D) dq_D/dz, dq_D/dz by the adjoint; dU_F/dz by the PK
+//!              eigenvalue derivative (crate::flutter_sensitivity); 0 where capped
 //!   optimiser  SLSQP (Kraft 1988; the `slsqp` crate, a pure-Rust port of NLopt's): the
 //!              sequential quadratic programming method of scipy's and OpenMDAO's default
 //!              drivers, with bounds and (later) constraints, and gradients supplied
-//!   KKT        the projected gradient (components pushing out of an active bound dropped)
+//!   KKT        the projected gradient (components pushing out of an active bound dropped);
+//!              for the lower of two speeds, the smallest convex combination of the two
+//!              projected gradients where both are active (Clarke stationarity)
 //! ```
 //! A run whose root has no derivative (repeated, or CQUAD4 skins) stops with that note.
 
@@ -55,8 +68,10 @@ pub struct OptimizeTable {
     pub max_evaluations: Option<Spanned<i64>>,
     /// Relative objective change that stops a run.
     pub tolerance: Option<Spanned<f64>>,
-    /// The objective (only `divergence` for now).
+    /// The objective: `divergence` (default) or `divergence_and_flutter`.
     pub objective: Option<Spanned<String>>,
+    /// The flutter constraint U_F >= it (study speed unit).
+    pub min_flutter_speed: Option<Spanned<f64>>,
     /// Spanwise regions of the skin, each with its own fiber angle (with `variables =
     /// ["fiber_deg"]`; default 1).
     pub regions: Option<Spanned<i64>>,
@@ -85,11 +100,46 @@ pub struct Optimize {
     pub regions: usize,
     /// The largest change of angle between neighbouring regions (deg).
     pub max_region_change: Option<f64>,
+    /// What is maximised.
+    pub objective: Objective,
+    /// The flutter constraint U_F >= it (ft/s).
+    pub min_flutter_speed_fts: Option<f64>,
+}
+
+/// What the optimiser maximises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Objective {
+    /// min(U_D, U_limit).
+    Divergence,
+    /// min(U_D, U_F, U_limit).
+    DivergenceAndFlutter,
+}
+
+impl Objective {
+    /// The study-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::Divergence => "divergence",
+            Objective::DivergenceAndFlutter => "divergence_and_flutter",
+        }
+    }
 }
 
 impl Optimize {
-    /// Check `[optimize]`; problems are pushed with their positions.
-    pub fn parse(t: &OptimizeTable, fts_per_speed: f64, problems: &mut Vec<Located>) -> Option<Optimize> {
+    /// Whether the optimisation needs the flutter analysis.
+    pub fn needs_flutter(&self) -> bool {
+        self.objective == Objective::DivergenceAndFlutter || self.min_flutter_speed_fts.is_some()
+    }
+
+    /// Check `[optimize]` (with the study's `[flutter]`, if any); problems are pushed with
+    /// their positions.
+    pub fn parse(
+        t: &OptimizeTable,
+        fts_per_speed: f64,
+        flutter: Option<&crate::flutter_file::StudyFlutter>,
+        problems: &mut Vec<Located>,
+    ) -> Option<Optimize> {
         let n0 = problems.len();
         let at = t.variables.span().start;
         let regions = match &t.regions {
@@ -287,18 +337,69 @@ impl Optimize {
                 1e-8
             }
         };
-        if let Some(o) = &t.objective
-            && o.get_ref() != "divergence"
+        let objective = match t.objective.as_ref().map(|o| o.get_ref().as_str()) {
+            None | Some("divergence") => Objective::Divergence,
+            Some("divergence_and_flutter") => Objective::DivergenceAndFlutter,
+            Some(other) => {
+                problems.push(located(
+                    t.objective.as_ref().map_or(at, |o| o.span().start),
+                    ErrorClass::Range,
+                    format!(
+                        "[optimize] objective = \"{other}\": expected \"divergence\" (maximise U_D) or \
+                         \"divergence_and_flutter\" (maximise the lower of U_D and U_F)"
+                    ),
+                ));
+                Objective::Divergence
+            }
+        };
+        let min_flutter = t.min_flutter_speed.as_ref().map(|m| *m.get_ref());
+        if let Some(m) = &t.min_flutter_speed
+            && !(m.get_ref().is_finite() && *m.get_ref() > 0.0 && *m.get_ref() <= limit)
         {
             problems.push(located(
-                o.span().start,
-                ErrorClass::Unsupported,
+                m.span().start,
+                ErrorClass::Range,
                 format!(
-                    "[optimize] objective = \"{}\": only \"divergence\" (maximise U_D) is implemented; flutter \
-                     sensitivities are not yet",
-                    o.get_ref()
+                    "[optimize] min_flutter_speed = {}: expected a positive speed at most the speed limit {limit}",
+                    m.get_ref()
                 ),
             ));
+        }
+        if objective == Objective::DivergenceAndFlutter || min_flutter.is_some() {
+            let where_ = t
+                .min_flutter_speed
+                .as_ref()
+                .map(|m| m.span().start)
+                .or_else(|| t.objective.as_ref().map(|o| o.span().start))
+                .unwrap_or(at);
+            match flutter {
+                None => problems.push(located(
+                    where_,
+                    ErrorClass::Missing,
+                    "[optimize]: the flutter objective or min_flutter_speed needs the flutter analysis: add [output] \
+                     flutter = true and a [flutter] table",
+                )),
+                Some(f) if f.method.is_k() || f.exact_k => problems.push(located(
+                    where_,
+                    ErrorClass::Unsupported,
+                    "[optimize]: flutter gradients need [flutter] method = \"pk\" or \"pknl\" on a k table (not the K \
+                     methods, nor exact_k = true)",
+                )),
+                Some(f) => {
+                    let top = f.velocities.iter().copied().fold(0.0, f64::max) / f.velocity_per_speed;
+                    if top < limit * (1.0 - 1e-12) {
+                        problems.push(located(
+                            where_,
+                            ErrorClass::Range,
+                            format!(
+                                "[optimize]: the flutter velocities end at {top} below the speed limit {limit}: a \
+                                 design without flutter in the range would not be known to be free of it up to the \
+                                 limit; extend [flutter] velocities to the limit"
+                            ),
+                        ));
+                    }
+                }
+            }
         }
         (problems.len() == n0).then(|| Optimize {
             regions,
@@ -310,6 +411,8 @@ impl Optimize {
             speed_limit_fts: limit * fts_per_speed,
             max_evaluations,
             tolerance,
+            objective,
+            min_flutter_speed_fts: min_flutter.map(|m| m * fts_per_speed),
         })
     }
 }
@@ -329,6 +432,17 @@ pub struct Evaluation {
     pub capped_speed_fts: f64,
     /// d capped U_D / dx (ft/s per deg).
     pub gradient: Vec<f64>,
+    /// U_F (ft/s): `None` where no flutter crossing lies in the velocity range, or flutter is
+    /// not analysed.
+    pub flutter_speed_fts: Option<f64>,
+    /// f_F (Hz).
+    pub flutter_hz: Option<f64>,
+    /// min(U_F, U_limit) (ft/s; the limit where no crossing is in range), with flutter.
+    pub capped_flutter_fts: Option<f64>,
+    /// d capped U_F / dx (ft/s per deg), with flutter.
+    pub flutter_gradient: Vec<f64>,
+    /// The objective (ft/s): min(U_D, U_limit), or with flutter in it min(U_D, U_F, U_limit).
+    pub objective_fts: f64,
     /// The divergence mode of the design, where the optimisation keeps modes (for the
     /// recordings) and the wing diverges.
     #[serde(skip)]
@@ -352,6 +466,20 @@ pub struct Run {
     pub capped_speed_fts: f64,
     /// Whether U_D there is at or above the speed limit (or the wing does not diverge).
     pub divergence_eliminated: bool,
+    /// U_F there (ft/s; `None`: no crossing in range, or no flutter analysis).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flutter_speed_fts: Option<f64>,
+    /// f_F there (Hz).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flutter_hz: Option<f64>,
+    /// Whether no flutter lies below the speed limit there (with flutter analysed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flutter_free: Option<bool>,
+    /// Whether U_F >= min_flutter_speed there (with the constraint).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flutter_constraint_met: Option<bool>,
+    /// The objective there (ft/s).
+    pub objective_fts: f64,
     /// The projected gradient's norm there (ft/s per deg): 0 at a KKT point of the bounds
     /// (with `max_region_change` an active limit leaves it non-zero).
     pub projected_gradient_norm: f64,
@@ -360,8 +488,13 @@ pub struct Run {
     pub region_change_deg: Option<f64>,
     /// Objective evaluations.
     pub evaluations: usize,
-    /// Why the run stopped early, if it did (an evaluation that failed, no derivative).
+    /// Why the run has no result, if so (its first evaluation failed, or had no derivative).
     pub error: Option<String>,
+    /// Why the run stopped before SLSQP ended it, if it did (a later evaluation without a
+    /// derivative, e.g. a flutter crossing where the damping jumps between roots): its design
+    /// is then the best it evaluated, and `status` is `Stopped`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<String>,
     /// Every evaluation.
     #[serde(skip)]
     pub history: Vec<Evaluation>,
@@ -391,6 +524,11 @@ pub struct OptimizeReport {
     pub optimizer: String,
     /// The speed limit (ft/s).
     pub speed_limit_fts: f64,
+    /// What is maximised (`divergence` or `divergence_and_flutter`).
+    pub objective: Objective,
+    /// The flutter constraint (ft/s), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_flutter_speed_fts: Option<f64>,
     /// Lower bounds (deg).
     pub lower: Vec<f64>,
     /// Upper bounds (deg).
@@ -427,34 +565,61 @@ fn design(c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<CaseSpec, String> {
     Ok(d)
 }
 
-/// Evaluate the capped U_D and its gradient at `x`.
+/// A gradient from the case's sensitivity columns (`column` of each variable), times
+/// `scale`; an error naming why one is missing.
+fn gradient_of(
+    r: &wingdiv_core::results::CaseResult,
+    o: &Optimize,
+    column: fn(&str) -> String,
+    scale: f64,
+    label: &str,
+) -> Result<Vec<f64>, String> {
+    o.variables
+        .iter()
+        .map(|name| {
+            r.sensitivities
+                .get(&column(name))
+                .copied()
+                .flatten()
+                .map(|d| d * scale)
+                .ok_or_else(|| {
+                    r.sensitivity_note
+                        .clone()
+                        .unwrap_or_else(|| format!("no sensitivity {} for {label}", column(name)))
+                })
+        })
+        .collect()
+}
+
+/// Evaluate the capped U_D (and with flutter the capped U_F) and their gradients at `x`.
 fn evaluate(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, x: &[f64]) -> Result<Evaluation, String> {
     let d = design(c, vars, x)?;
     let r = run_case(study, &d);
-    if let Some(e) = r.error {
-        return Err(e);
+    if let Some(e) = &r.error {
+        return Err(e.clone());
     }
     let limit = o.speed_limit_fts;
     let (capped, gradient) = match (r.q_psi, r.speed_fts) {
         (Some(q), Some(u)) if u < limit => {
-            let mut g = Vec::with_capacity(vars.len());
-            for name in &o.variables {
-                let dq = r
-                    .sensitivities
-                    .get(&Param::column(name))
-                    .copied()
-                    .flatten()
-                    .ok_or_else(|| {
-                        r.sensitivity_note
-                            .clone()
-                            .unwrap_or_else(|| format!("no sensitivity {name} for {}", c.label))
-                    })?;
-                // U = sqrt(2 q / rho): dU/dx = U / (2 q) dq/dx
-                g.push(u / (2.0 * q) * dq);
-            }
-            (u, g)
+            // U = sqrt(2 q / rho): dU/dx = U / (2 q) dq/dx
+            (u, gradient_of(&r, o, Param::column, u / (2.0 * q), &c.label)?)
         }
         _ => (limit, vec![0.0; vars.len()]),
+    };
+    let (capped_flutter, flutter_gradient) = if o.needs_flutter() {
+        match r.flutter_speed_fts {
+            Some(u) if u < limit => (
+                Some(u),
+                gradient_of(&r, o, Param::flutter_speed_column, study.fts_per_speed, &c.label)?,
+            ),
+            _ => (Some(limit), vec![0.0; vars.len()]),
+        }
+    } else {
+        (None, Vec::new())
+    };
+    let objective_fts = match (o.objective, capped_flutter) {
+        (Objective::DivergenceAndFlutter, Some(f)) => capped.min(f),
+        _ => capped,
     };
     Ok(Evaluation {
         evaluation: 0,
@@ -463,69 +628,108 @@ fn evaluate(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, x: &[f64]
         speed_fts: r.speed_fts,
         capped_speed_fts: capped,
         gradient,
+        flutter_speed_fts: r.flutter_speed_fts.filter(|_| o.needs_flutter()),
+        flutter_hz: r.flutter_hz.filter(|_| o.needs_flutter()),
+        capped_flutter_fts: capped_flutter,
+        flutter_gradient,
+        objective_fts,
         mode: r.mode,
     })
 }
 
-/// The projected gradient's norm of a maximisation at `x` in the box [lo, hi].
-fn projected_gradient(x: &[f64], g: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
-    x.iter()
-        .zip(g)
-        .zip(lo.iter().zip(hi))
-        .map(|((x, g), (l, h))| {
-            let tol = 1e-7 * (h - l);
-            // ascent: a positive component at the upper bound, or a negative one at the lower
-            if (*g > 0.0 && *x >= h - tol) || (*g < 0.0 && *x <= l + tol) {
-                0.0
+/// The stationarity measure of an evaluation (module documentation): the projected gradient
+/// of the objective, for the lower of two active speeds the smallest convex combination of
+/// their projected gradients.
+fn stationarity(e: &Evaluation, o: &Optimize) -> f64 {
+    let project = |g: &[f64]| -> Vec<f64> {
+        e.x.iter()
+            .zip(g)
+            .zip(o.lower.iter().zip(&o.upper))
+            .map(|((x, g), (l, h))| {
+                let tol = 1e-7 * (h - l);
+                if (*g > 0.0 && *x >= h - tol) || (*g < 0.0 && *x <= l + tol) {
+                    0.0
+                } else {
+                    *g
+                }
+            })
+            .collect()
+    };
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let a = project(&e.gradient);
+    match (o.objective, e.capped_flutter_fts) {
+        (Objective::DivergenceAndFlutter, Some(f)) => {
+            let b = project(&e.flutter_gradient);
+            let d = e.capped_speed_fts;
+            let both = (d - f).abs() <= 1e-6 * d.max(f);
+            if both {
+                // min over l in [0, 1] of |l a + (1 - l) b|
+                let ab: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x - y).collect();
+                let den: f64 = ab.iter().map(|v| v * v).sum();
+                let l = if den > 0.0 {
+                    (-(ab.iter().zip(&b).map(|(x, y)| x * y).sum::<f64>()) / den).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                norm(&a.iter().zip(&b).map(|(x, y)| l * x + (1.0 - l) * y).collect::<Vec<_>>())
+            } else if f < d {
+                norm(&b)
             } else {
-                g * g
+                norm(&a)
             }
-        })
-        .sum::<f64>()
-        .sqrt()
+        }
+        _ => norm(&a),
+    }
+}
+
+/// The relative slack of the speed constraints (module documentation: an active constraint
+/// is met to round-off).
+const SLACK: f64 = 1e-10;
+
+/// A constraint or objective of the SLSQP run, on the shared run data.
+type RunFunc<'f, 'a> = Box<dyn Fn(&[f64], Option<&mut [f64]>, &mut &std::cell::RefCell<&mut RunData<'a>>) -> f64 + 'f>;
+
+/// What one run shares between SLSQP's calls: every evaluation, and the first error.
+struct RunData<'a> {
+    study: &'a Study,
+    c: &'a CaseSpec,
+    vars: &'a [Param],
+    o: &'a Optimize,
+    history: Vec<Evaluation>,
+    error: Option<String>,
+}
+
+impl RunData<'_> {
+    /// The evaluation at design `x` (the last one again when SLSQP asks for the same point
+    /// from the objective and the constraints), by its index in the history; `None` after an
+    /// error.
+    fn at(&mut self, x: &[f64]) -> Option<usize> {
+        if self.error.is_some() {
+            return None;
+        }
+        if let Some(i) = self.history.iter().rposition(|e| e.x == x) {
+            return Some(i);
+        }
+        match evaluate(self.study, self.c, self.vars, self.o, x) {
+            Ok(mut e) => {
+                e.evaluation = self.history.len() + 1;
+                self.history.push(e);
+                Some(self.history.len() - 1)
+            }
+            Err(msg) => {
+                self.error = Some(msg);
+                None
+            }
+        }
+    }
 }
 
 /// One run of SLSQP from `start`.
 fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[f64]) -> Run {
-    struct Data<'a> {
-        study: &'a Study,
-        c: &'a CaseSpec,
-        vars: &'a [Param],
-        o: &'a Optimize,
-        history: Vec<Evaluation>,
-        error: Option<String>,
-    }
-    let objective = |x: &[f64], gradient: Option<&mut [f64]>, d: &mut Data<'_>| -> f64 {
-        if d.error.is_some() {
-            if let Some(g) = gradient {
-                g.iter_mut().for_each(|v| *v = 0.0);
-            }
-            return 0.0;
-        }
-        match evaluate(d.study, d.c, d.vars, d.o, x) {
-            Ok(mut e) => {
-                e.evaluation = d.history.len() + 1;
-                let limit = d.o.speed_limit_fts;
-                let f = -e.capped_speed_fts / limit;
-                if let Some(g) = gradient {
-                    for (gi, ei) in g.iter_mut().zip(&e.gradient) {
-                        *gi = -ei / limit;
-                    }
-                }
-                d.history.push(e);
-                f
-            }
-            Err(msg) => {
-                d.error = Some(msg);
-                if let Some(g) = gradient {
-                    g.iter_mut().for_each(|v| *v = 0.0);
-                }
-                0.0
-            }
-        }
-    };
-    let bounds: Vec<(f64, f64)> = o.lower.iter().copied().zip(o.upper.iter().copied()).collect();
-    let mut data = Data {
+    let n = start.len();
+    let limit = o.speed_limit_fts;
+    let epigraph = o.objective == Objective::DivergenceAndFlutter;
+    let mut data = RunData {
         study,
         c,
         vars,
@@ -533,6 +737,107 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
         history: Vec::new(),
         error: None,
     };
+    let mut bounds: Vec<(f64, f64)> = o.lower.iter().copied().zip(o.upper.iter().copied()).collect();
+    let mut z0 = start.to_vec();
+    if epigraph {
+        // t starts at the start's objective
+        let t0 = data.at(start).map_or(0.0, |i| data.history[i].objective_fts / limit);
+        bounds.push((0.0, 1.0));
+        z0.push(t0.clamp(0.0, 1.0));
+    }
+    let zero = |g: &mut [f64]| g.iter_mut().for_each(|v| *v = 0.0);
+    // f(z) (minimised): -capped U_D / U_limit, or -t of the epigraph
+    let objective: RunFunc<'_, '_> = Box::new(move |z, g, d| {
+        if epigraph {
+            if let Some(g) = g {
+                zero(g);
+                g[n] = -1.0;
+            }
+            return -z[n];
+        }
+        let mut d = d.borrow_mut();
+        match d.at(&z[..n]) {
+            Some(i) => {
+                let e = &d.history[i];
+                if let Some(g) = g {
+                    for (gi, ei) in g.iter_mut().zip(&e.gradient) {
+                        *gi = -ei / limit;
+                    }
+                }
+                -e.capped_speed_fts / limit
+            }
+            None => {
+                if let Some(g) = g {
+                    zero(g);
+                }
+                0.0
+            }
+        }
+    });
+    // A constraint `a t + (b - speed(e)) / U_limit <= 0` on an evaluation's capped speed.
+    let on_speed = |t_coef: f64, offset: f64, flutter: bool| -> RunFunc<'_, '_> {
+        Box::new(
+            move |z: &[f64], g: Option<&mut [f64]>, d: &mut &std::cell::RefCell<&mut RunData<'_>>| {
+                let mut d = d.borrow_mut();
+                let t = if epigraph { z[n] } else { 0.0 };
+                match d.at(&z[..n]) {
+                    Some(i) => {
+                        let e = &d.history[i];
+                        let (speed, grad) = if flutter {
+                            (e.capped_flutter_fts.unwrap_or(limit), &e.flutter_gradient)
+                        } else {
+                            (e.capped_speed_fts, &e.gradient)
+                        };
+                        if let Some(g) = g {
+                            zero(g);
+                            for (gi, ei) in g.iter_mut().zip(grad) {
+                                *gi = -ei / limit;
+                            }
+                            if epigraph {
+                                g[n] = t_coef;
+                            }
+                        }
+                        // less a round-off slack: NLopt's SLSQP returns its best feasible point, and
+                        // an active constraint met to 1e-16 would count as violated
+                        t_coef * t + (offset - speed) / limit - SLACK
+                    }
+                    None => {
+                        if let Some(g) = g {
+                            zero(g);
+                        }
+                        0.0
+                    }
+                }
+            },
+        )
+    };
+    let mut cons: Vec<RunFunc<'_, '_>> = Vec::new();
+    if epigraph {
+        // t <= capped U_D / U_limit and t <= capped U_F / U_limit
+        cons.push(on_speed(1.0, 0.0, false));
+        cons.push(on_speed(1.0, 0.0, true));
+    }
+    if let Some(m) = o.min_flutter_speed_fts {
+        cons.push(on_speed(0.0, m, true));
+    }
+    // The region-change limit as linear inequalities, negative when met:
+    // s (x_r - x_{r+1}) - max_change <= 0 for s = +1, -1.
+    if let Some(m) = o.max_region_change {
+        for r in 0..n.saturating_sub(1) {
+            for sign in [1.0, -1.0] {
+                cons.push(Box::new(
+                    move |x: &[f64], g: Option<&mut [f64]>, _: &mut &std::cell::RefCell<&mut RunData<'_>>| {
+                        if let Some(g) = g {
+                            zero(g);
+                            g[r] = sign;
+                            g[r + 1] = -sign;
+                        }
+                        sign * (x[r] - x[r + 1]) - m
+                    },
+                ));
+            }
+        }
+    }
     let tols = slsqp::StopTols {
         ftol_rel: o.tolerance,
         ..Default::default()
@@ -540,67 +845,80 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
     // The crate clones the user data into each function it calls: hand it a shared reference
     // to a RefCell, so that every call records into the one history.
     let cell = std::cell::RefCell::new(&mut data);
-    let f = |x: &[f64], g: Option<&mut [f64]>, d: &mut &std::cell::RefCell<&mut Data<'_>>| -> f64 {
-        let mut guard = d.borrow_mut();
-        objective(x, g, &mut guard)
-    };
-    // The region-change limit as linear inequalities, negative when met:
-    // s (x_r - x_{r+1}) - max_change <= 0 for s = +1, -1.
-    let limits: Vec<_> = match o.max_region_change {
-        None => Vec::new(),
-        Some(m) => (0..start.len().saturating_sub(1))
-            .flat_map(|r| [(r, 1.0), (r, -1.0)])
-            .map(|(r, sign)| {
-                move |x: &[f64], g: Option<&mut [f64]>, _: &mut &std::cell::RefCell<&mut Data<'_>>| -> f64 {
-                    if let Some(g) = g {
-                        g.iter_mut().for_each(|v| *v = 0.0);
-                        g[r] = sign;
-                        g[r + 1] = -sign;
-                    }
-                    sign * (x[r] - x[r + 1]) - m
-                }
-            })
-            .collect(),
-    };
-    let cons: Vec<&dyn slsqp::Func<&std::cell::RefCell<&mut Data<'_>>>> = limits
+    let refs: Vec<&dyn slsqp::Func<&std::cell::RefCell<&mut RunData<'_>>>> = cons
         .iter()
-        .map(|c| c as &dyn slsqp::Func<&std::cell::RefCell<&mut Data<'_>>>)
+        .map(|c| c as &dyn slsqp::Func<&std::cell::RefCell<&mut RunData<'_>>>)
         .collect();
-    let outcome = slsqp::minimize(f, start, &bounds, &cons, &cell, o.max_evaluations, Some(tols));
+    let outcome = slsqp::minimize(&objective, &z0, &bounds, &refs, &cell, o.max_evaluations, Some(tols));
+    drop(refs);
+    drop(cons);
     let _ = cell.into_inner();
-    let (status, x) = match outcome {
+    let (mut status, mut x) = match outcome {
         Ok((s, x, _)) => (format!("{s:?}"), x),
         Err((s, x, _)) => (format!("{s:?}"), x),
     };
-    // The design reached: SLSQP returns one it evaluated (its best), whose numbers and
-    // gradient are in the history; evaluated once more only if it is not there.
+    x.truncate(n);
+    // A run whose analysis failed after some evaluations (a flutter crossing without a
+    // derivative, say) is stopped there: its result is the best design it evaluated (meeting
+    // the flutter constraint first), with the reason.
+    let met = |e: &Evaluation| match (o.min_flutter_speed_fts, e.capped_flutter_fts) {
+        (Some(m), Some(f)) => f >= m * (1.0 - 1e-6),
+        _ => true,
+    };
+    let stopped = match (&data.error, data.history.is_empty()) {
+        (Some(reason), false) => {
+            if let Some(best) = data
+                .history
+                .iter()
+                .max_by(|a, b| met(a).cmp(&met(b)).then(a.objective_fts.total_cmp(&b.objective_fts)))
+            {
+                x = best.x.clone();
+            }
+            status = "Stopped".into();
+            Some(reason.clone())
+        }
+        _ => None,
+    };
+    if stopped.is_some() {
+        data.error = None;
+    }
+    // The design reached: SLSQP returns one it evaluated, whose numbers and gradient are in
+    // the history; evaluated once more only if it is not there.
     let last = match data.history.iter().rev().find(|e| e.x == x) {
         Some(e) => Ok(e.clone()),
         None => evaluate(study, c, vars, o, &x),
     };
-    let (speed, q, capped, pg) = match &last {
-        Ok(e) => (
-            e.speed_fts,
-            e.q_psi,
-            e.capped_speed_fts,
-            projected_gradient(&x, &e.gradient, &o.lower, &o.upper),
-        ),
-        Err(_) => (None, None, 0.0, f64::NAN),
-    };
-    let error = data.error.clone().or_else(|| last.err());
+    let error = data.error.clone().or_else(|| last.as_ref().err().cloned());
+    let e = last.ok();
+    let capped = e.as_ref().map_or(0.0, |e| e.capped_speed_fts);
     let region_change_deg = (o.regions > 1).then(|| x.windows(2).map(|w| (w[0] - w[1]).abs()).fold(0.0, f64::max));
+    let flutter = o.needs_flutter();
     Run {
         start: start.to_vec(),
         status,
-        divergence_eliminated: error.is_none() && capped >= o.speed_limit_fts,
-        x,
-        speed_fts: speed,
-        q_psi: q,
+        divergence_eliminated: error.is_none() && capped >= limit,
+        flutter_speed_fts: e.as_ref().and_then(|e| e.flutter_speed_fts),
+        flutter_hz: e.as_ref().and_then(|e| e.flutter_hz),
+        flutter_free: (flutter && error.is_none()).then(|| {
+            e.as_ref()
+                .and_then(|e| e.capped_flutter_fts)
+                .is_some_and(|f| f >= limit)
+        }),
+        flutter_constraint_met: o.min_flutter_speed_fts.filter(|_| error.is_none()).map(|m| {
+            e.as_ref()
+                .and_then(|e| e.capped_flutter_fts)
+                .is_some_and(|f| f >= m * (1.0 - 1e-6))
+        }),
+        objective_fts: e.as_ref().map_or(0.0, |e| e.objective_fts),
+        speed_fts: e.as_ref().and_then(|e| e.speed_fts),
+        q_psi: e.as_ref().and_then(|e| e.q_psi),
         capped_speed_fts: capped,
-        projected_gradient_norm: pg,
+        projected_gradient_norm: e.as_ref().map_or(f64::NAN, |e| stationarity(e, o)),
+        x,
         region_change_deg,
         evaluations: data.history.len(),
         error,
+        stopped,
         history: data.history,
     }
 }
@@ -624,7 +942,9 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
     // The study as evaluated: the sensitivities of the variables, nothing else.
     let mut s = study.clone();
     s.sensitivities = o.variables.clone();
-    s.flutter = None;
+    if !o.needs_flutter() {
+        s.flutter = None;
+    }
     s.natural_modes = 0;
     s.modes = modes;
     s.info.sinks.clear();
@@ -668,14 +988,26 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
         for st in &starts {
             let r = run_from(&s, c, &vars, o, st);
             log(&format!(
-                "{} from {:?}: {} after {} evaluations, x = {:?}, U_D = {}{}",
+                "{} from {:?}: {} after {} evaluations, x = {:?}, U_D = {}{}{}",
                 c.label,
                 st,
                 r.status,
                 r.evaluations,
                 r.x.iter().map(|v| (v * 1e4).round() / 1e4).collect::<Vec<_>>(),
                 r.speed_fts.map_or("none".into(), |u| format!("{u:.2} ft/s")),
-                r.error.as_ref().map_or(String::new(), |e| format!(" ({e})")),
+                if o.needs_flutter() {
+                    format!(
+                        ", U_F = {}",
+                        r.flutter_speed_fts
+                            .map_or("none in range".into(), |u| format!("{u:.2} ft/s"))
+                    )
+                } else {
+                    String::new()
+                },
+                r.error
+                    .as_ref()
+                    .or(r.stopped.as_ref())
+                    .map_or(String::new(), |e| format!(" ({e})")),
             ));
             out.runs.push(r);
         }
@@ -685,8 +1017,11 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
             .enumerate()
             .filter(|(_, r)| r.error.is_none())
             .max_by(|a, b| {
-                a.1.capped_speed_fts
-                    .total_cmp(&b.1.capped_speed_fts)
+                // a design that meets the flutter constraint before one that does not
+                let met = |r: &Run| r.flutter_constraint_met != Some(false);
+                met(a.1)
+                    .cmp(&met(b.1))
+                    .then(a.1.objective_fts.total_cmp(&b.1.objective_fts))
                     .then(b.0.cmp(&a.0))
             })
             .map(|(i, _)| i);
@@ -696,6 +1031,8 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
         study: study.info.name.clone(),
         optimizer: "SLSQP (slsqp crate 1.0, Kraft 1988 via NLopt), analytic adjoint gradients".into(),
         speed_limit_fts: o.speed_limit_fts,
+        objective: o.objective,
+        min_flutter_speed_fts: o.min_flutter_speed_fts,
         lower: o.lower.clone(),
         upper: o.upper.clone(),
         cases,
@@ -711,7 +1048,7 @@ pub fn history_csv(r: &OptimizeReport) -> String {
         out.push(',');
         out.push_str(names.get(k).map_or("x", String::as_str));
     }
-    out.push_str(",q_psi,speed_fts,capped_speed_fts,gradient_norm\n");
+    out.push_str(",q_psi,speed_fts,capped_speed_fts,gradient_norm,flutter_speed_fts,flutter_hz,objective_fts\n");
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
     for c in &r.cases {
         for (s, run) in c.runs.iter().enumerate() {
@@ -722,10 +1059,13 @@ pub fn history_csv(r: &OptimizeReport) -> String {
                 }
                 let g = e.gradient.iter().map(|g| g * g).sum::<f64>().sqrt();
                 out.push_str(&format!(
-                    ",{},{},{},{g}\n",
+                    ",{},{},{},{g},{},{},{}\n",
                     opt(e.q_psi),
                     opt(e.speed_fts),
-                    e.capped_speed_fts
+                    e.capped_speed_fts,
+                    opt(e.flutter_speed_fts),
+                    opt(e.flutter_hz),
+                    e.objective_fts
                 ));
             }
         }
@@ -739,26 +1079,42 @@ pub fn report_md(r: &OptimizeReport, study: &Study) -> String {
     use std::fmt::Write as _;
     let mut md = String::new();
     let _ = writeln!(md, "# Optimisation: {}\n", r.study);
+    let what = match r.objective {
+        Objective::Divergence => "the divergence speed U_D",
+        Objective::DivergenceAndFlutter => "the lower of the divergence speed U_D and the flutter speed U_F",
+    };
     let _ = writeln!(
         md,
-        "{}. Objective: maximise the divergence speed U_D, capped at the speed limit {:.0} ft/s (a design at or \
-         above it, or one that does not diverge, is \"divergence eliminated up to the speed limit\"). Bounds {:?} \
-         to {:?} deg. optimum.json has every start; history.csv every evaluation.\n",
-        r.optimizer, r.speed_limit_fts, r.lower, r.upper
+        "{}. Objective: maximise {what}, capped at the speed limit {:.0} ft/s (a design at or above it, or one \
+         that does not diverge, is \"divergence eliminated up to the speed limit\"){}. Bounds {:?} to {:?} deg. \
+         optimum.json has every start; history.csv every evaluation.\n",
+        r.optimizer,
+        r.speed_limit_fts,
+        r.min_flutter_speed_fts
+            .map_or(String::new(), |m| format!("; constraint U_F >= {m:.0} ft/s")),
+        r.lower,
+        r.upper
+    );
+    let flutter = r.objective == Objective::DivergenceAndFlutter || r.min_flutter_speed_fts.is_some();
+    let _ = writeln!(
+        md,
+        "| case | Λ (deg) | variables | optimum (deg) | U_D (ft/s) |{} SLSQP | starts agreeing | |projected gradient| (ft/s/deg) | thesis: θ ≈ 15-20° for Λ ≥ 25° |",
+        if flutter { " U_F (ft/s) |" } else { "" }
     );
     let _ = writeln!(
         md,
-        "| case | Λ (deg) | variables | optimum (deg) | U_D (ft/s) | SLSQP | starts agreeing | |projected gradient| (ft/s/deg) | thesis: θ ≈ 15-20° for Λ ≥ 25° |"
+        "|---|---|---|---|---|{}---|---|---|---|",
+        if flutter { "---|" } else { "" }
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
     for (c, spec) in r.cases.iter().zip(&study.cases) {
         let Some(best) = c.best.and_then(|b| c.runs.get(b)) else {
             let _ = writeln!(
                 md,
-                "| {} | {} | {} | - | - | - | - | - | {} |",
+                "| {} | {} | {} | - | - |{} - | - | - | {} |",
                 c.case,
                 spec.sweep_deg,
                 c.variables.join(", "),
+                if flutter { " - |" } else { "" },
                 c.error.as_deref().unwrap_or("no run succeeded")
             );
             continue;
@@ -766,20 +1122,40 @@ pub fn report_md(r: &OptimizeReport, study: &Study) -> String {
         let agree = c
             .runs
             .iter()
-            .filter(|x| x.error.is_none() && (x.capped_speed_fts / best.capped_speed_fts - 1.0).abs() < 1e-6)
+            .filter(|x| x.error.is_none() && (x.objective_fts / best.objective_fts - 1.0).abs() < 1e-6)
             .count();
         let fiber = c.variables == ["fiber_deg"];
+        let limited_by_flutter = r.objective == Objective::DivergenceAndFlutter
+            && best
+                .flutter_speed_fts
+                .is_some_and(|f| best.speed_fts.is_none_or(|d| f < d));
         let verdict = match (fiber, spec.sweep_deg >= 25.0, best.divergence_eliminated) {
             (false, _, _) => "(per-region or ply angles: see the design)".to_string(),
+            (true, _, _) if limited_by_flutter => {
+                "(flutter-limited: the thesis' claim is about divergence)".to_string()
+            }
             (true, false, _) => "(Λ < 25°: no claim)".to_string(),
             (true, true, true) => "divergence eliminated: no maximum to place".to_string(),
             (true, true, false) if (15.0..=20.0).contains(&best.x[0]) => "holds".to_string(),
             (true, true, false) => format!("does not hold (θ = {:.1}°)", best.x[0]),
         };
         let x: Vec<String> = best.x.iter().map(|v| format!("{v:.2}")).collect();
+        let uf = if flutter {
+            format!(
+                " {} |",
+                match (best.flutter_speed_fts, best.flutter_constraint_met) {
+                    (Some(u), Some(false)) => format!("{u:.1} (below the constraint)"),
+                    (Some(u), _) if u < r.speed_limit_fts =>
+                        format!("{u:.1} at {:.2} Hz", best.flutter_hz.unwrap_or(0.0)),
+                    _ => format!("> {:.0} (none)", r.speed_limit_fts),
+                }
+            )
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {agree} of {} | {:.1e} | {verdict} |",
+            "| {} | {} | {} | {} | {} |{uf} {} | {agree} of {} | {:.1e} | {verdict} |",
             c.case,
             spec.sweep_deg,
             c.variables.join(", "),

@@ -30,10 +30,12 @@
 
 use crate::Study;
 use crate::expand::CaseSpec;
+use nalgebra::DMatrix;
 use wingdiv_aero::divergence::{AeroelasticSystem, Roots, root_separation};
 use wingdiv_aero::spline::SplineMatrix;
+use wingdiv_core::MassKind;
 use wingdiv_core::Structure;
-use wingdiv_core::assembly::element_stiffness_form;
+use wingdiv_core::assembly::{MatrixKind, element_form, element_matrix_in_frames};
 use wingdiv_core::card::Field;
 use wingdiv_core::model::Model;
 
@@ -94,6 +96,16 @@ impl Param {
         format!("dq_psi_d_{name}")
     }
 
+    /// The column name of `dU_F/dp` (the study's speed unit per unit parameter).
+    pub fn flutter_speed_column(name: &str) -> String {
+        format!("dflutter_speed_d_{name}")
+    }
+
+    /// The column name of `df_F/dp` (Hz per unit parameter).
+    pub fn flutter_hz_column(name: &str) -> String {
+        format!("dflutter_hz_d_{name}")
+    }
+
     /// The ply angles' change per unit parameter (deg/deg) in each of `n_bays` bays, `None`
     /// where the case has no such parameter (aluminum skins, a ply beyond the layup, a fiber
     /// angle of a layup of fixed plies).
@@ -134,21 +146,19 @@ impl Param {
     }
 }
 
-/// `a^T (dK/dp) b` for a member size `name` of case `c`: the elements whose property card
-/// moves with it, each stiffness a cubic in the size, differentiated exactly from builds at
-/// `p (1 + j/4)`, j = 0..4 (Lagrange), and checked at a fifth point `1.1 p` (a stiffness that is
-/// not that cubic is refused with a note, not differentiated wrongly).
-#[allow(clippy::too_many_arguments)]
-fn dimension_form(
+/// The element derivative matrices of a member size `name` of case `c`: the elements whose
+/// property card moves with it, each stiffness (and mass) a cubic in the size, differentiated
+/// exactly from builds at `p (1 + j/4)`, j = 0..4 (Lagrange), and checked at a fifth point
+/// `1.1 p` (a matrix that is not that cubic is refused with a note, not differentiated
+/// wrongly).
+fn dimension_derivatives(
     study: &Study,
     c: &CaseSpec,
     name: &str,
     model: &Model,
     structure: &Structure,
-    a: &[f64],
-    b: &[f64],
     note: &mut Option<String>,
-) -> Result<Option<f64>, String> {
+) -> Result<Option<Vec<ElementDerivative>>, String> {
     let source = study.source.with_params(&c.params).map_err(|(_, e)| e)?;
     let p0 = source
         .table()
@@ -200,7 +210,8 @@ fn dimension_form(
         Some(Field::Int(p)) => u32::try_from(*p).ok(),
         _ => None,
     };
-    let mut form = 0.0;
+    let wtmass = structure.wtmass();
+    let mut out = Vec::new();
     for (id, card) in &model.elements {
         let moved = models.iter().any(|m| {
             m.elements.get(id) != Some(card)
@@ -211,8 +222,10 @@ fn dimension_form(
         if !moved {
             continue;
         }
-        let mut f = [0.0; 5];
-        for (fj, m) in f.iter_mut().zip(&models) {
+        let mut nodes = Vec::new();
+        let mut ks: Vec<DMatrix<f64>> = Vec::with_capacity(5);
+        let mut ms: Vec<DMatrix<f64>> = Vec::with_capacity(5);
+        for m in &models {
             let card_j = m
                 .elements
                 .get(id)
@@ -220,21 +233,55 @@ fn dimension_form(
             let e = m
                 .build_card(card_j, &structure.geometry)
                 .map_err(|e| format!("sensitivity: {e}"))?;
-            *fj = element_stiffness_form(&structure.map, &structure.geometry, e.as_ref(), a, b);
+            nodes = e.nodes().to_vec();
+            let n = 6 * nodes.len();
+            ks.push(
+                element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Stiffness)
+                    .unwrap_or_else(|| DMatrix::zeros(n, n)),
+            );
+            ms.push(
+                element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Mass(MassKind::Lumped))
+                    .map(|m| m * wtmass)
+                    .unwrap_or_else(|| DMatrix::zeros(n, n)),
+            );
         }
-        let predicted: f64 = at_check.iter().zip(&f).map(|(w, v)| w * v).sum();
-        let scale = f.iter().fold(0.0f64, |x, v| x.max(v.abs()));
-        if (predicted - f[4]).abs() > 1e-9 * scale.max(f64::MIN_POSITIVE) {
-            *note = Some(format!(
-                "sensitivities: {} {id} is not a cubic in {name} (the check point is off by {:.1e}): no derivative",
-                card.name,
-                (predicted - f[4]).abs() / scale
-            ));
+        let mut derivative = |mats: &[DMatrix<f64>], what: &str| -> Option<DMatrix<f64>> {
+            let predicted = at_check
+                .iter()
+                .zip(mats)
+                .fold(DMatrix::zeros(mats[0].nrows(), mats[0].ncols()), |a, (w, m)| a + m * *w);
+            let scale = mats.iter().fold(0.0f64, |x, m| x.max(m.amax()));
+            let off = (predicted - &mats[4]).amax();
+            if off > 1e-9 * scale.max(f64::MIN_POSITIVE) {
+                *note = Some(format!(
+                    "sensitivities: the {what} of {} {id} is not a cubic in {name} (the check point is off by {:.1e}): no \
+                     derivative",
+                    card.name,
+                    off / scale
+                ));
+                return None;
+            }
+            Some(
+                dl.iter()
+                    .zip(mats)
+                    .fold(DMatrix::zeros(mats[0].nrows(), mats[0].ncols()), |a, (w, m)| {
+                        a + m * (*w / p0)
+                    }),
+            )
+        };
+        let Some(dk) = derivative(&ks, "stiffness") else {
             return Ok(None);
-        }
-        form += dl.iter().zip(&f).map(|(w, v)| w * v).sum::<f64>() / p0;
+        };
+        let Some(dm) = derivative(&ms, "mass") else {
+            return Ok(None);
+        };
+        out.push(ElementDerivative {
+            nodes,
+            dk,
+            dm: (dm.amax() > 0.0).then_some(dm),
+        });
     }
-    Ok(Some(form))
+    Ok(Some(out))
 }
 
 /// The weights of the exact derivative at phi_0 of a trigonometric polynomial with harmonics
@@ -248,21 +295,33 @@ pub fn trig_derivative_weights() -> [f64; 5] {
     w
 }
 
-/// `a^T (dK/dp) b` for parameter `p` of case `c`: the skin elements whose material angle
-/// moves with `p`, each differentiated exactly in its angle (module documentation).
-#[allow(clippy::too_many_arguments)]
-fn stiffness_form(
+/// The change of one element's matrices per unit parameter, in its nodes' frames (the
+/// order of [`element_matrix_in_frames`]).
+#[derive(Debug, Clone)]
+pub(crate) struct ElementDerivative {
+    /// The element's nodes.
+    pub(crate) nodes: Vec<wingdiv_core::NodeId>,
+    /// `dK_e/dp`.
+    pub(crate) dk: DMatrix<f64>,
+    /// `dM_e/dp` (lumped mass, WTMASS applied); `None`: the mass does not change.
+    pub(crate) dm: Option<DMatrix<f64>>,
+}
+
+/// The element derivative matrices of parameter `p` of case `c` (`None`: the case has no
+/// such parameter, or no derivative, with `note` saying why): a member size by
+/// [`dimension_derivatives`]; an angle through the skin elements whose material angle moves
+/// with it, each differentiated exactly in its angle (module documentation; the mass does
+/// not depend on an angle, and is checked not to).
+pub(crate) fn element_derivatives(
     study: &Study,
     c: &CaseSpec,
     p: Param,
     model: &Model,
     structure: &Structure,
-    a: &[f64],
-    b: &[f64],
     note: &mut Option<String>,
-) -> Result<Option<f64>, String> {
+) -> Result<Option<Vec<ElementDerivative>>, String> {
     if let Param::Dimension(name) = p {
-        return dimension_form(study, c, name, model, structure, a, b, note);
+        return dimension_derivatives(study, c, name, model, structure, note);
     }
     let n_bays = match &study.source {
         crate::ModelSource::Thesis(t) => t.n_bays as usize,
@@ -280,7 +339,7 @@ fn stiffness_form(
         .collect();
     let other = crate::case::thesis_wing(study, c, wingdiv_core::generate::bannerman::Skin::Bays(moved))?;
     let weights = trig_derivative_weights();
-    let mut form = 0.0;
+    let mut out = Vec::new();
     for (id, card) in &model.elements {
         let Some(moved_card) = other.elements.get(id) else {
             return Err(format!("sensitivity: element {id} is missing from the moved wing"));
@@ -293,7 +352,9 @@ fn stiffness_form(
             Some(Field::Int(v)) => *v as f64,
             _ => 0.0,
         };
-        let mut sum = 0.0;
+        let mut dk: Option<DMatrix<f64>> = None;
+        let mut nodes = Vec::new();
+        let mut mass0: Option<DMatrix<f64>> = None;
         for (j, w) in weights.iter().enumerate() {
             let mut at = card.clone();
             at.fields[field] = Field::Real(phi0 + 36.0 * j as f64);
@@ -308,12 +369,74 @@ fn stiffness_form(
                 ));
                 return Ok(None);
             }
-            sum += w * element_stiffness_form(&structure.map, &structure.geometry, e.as_ref(), a, b);
+            nodes = e.nodes().to_vec();
+            let Some(k) = element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Stiffness) else {
+                continue;
+            };
+            // `w` is per radian of the element's angle; the parameter is in degrees.
+            let term = k * (w * slope * (std::f64::consts::PI / 180.0));
+            dk = Some(match dk {
+                Some(d) => d + term,
+                None => term,
+            });
+            if j < 2 {
+                let m = element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Mass(MassKind::Lumped));
+                match (&mass0, m) {
+                    (None, Some(m)) => mass0 = Some(m),
+                    (Some(m0), Some(m)) if (m0 - &m).amax() > 1e-12 * m0.amax() => {
+                        return Err(format!(
+                            "sensitivity: the mass of {} {id} changes with its material angle: an angle derivative \
+                             of the mass is not implemented",
+                            card.name
+                        ));
+                    }
+                    _ => {}
+                }
+            }
         }
-        // `sum` is per radian of the element's angle; the parameter is in degrees.
-        form += slope * sum * (std::f64::consts::PI / 180.0);
+        if let Some(dk) = dk {
+            out.push(ElementDerivative { nodes, dk, dm: None });
+        }
     }
-    Ok(Some(form))
+    Ok(Some(out))
+}
+
+/// Each `[output] sensitivities` parameter's element derivatives (`None`: the case has no
+/// such parameter, or it has no derivative), and why they are missing where they are.
+pub(crate) type Derivatives = (Vec<(String, Option<Vec<ElementDerivative>>)>, Option<String>);
+
+/// The element derivatives of every `[output] sensitivities` parameter of case `c` (of a
+/// generated wing; a deck source has none).
+pub(crate) fn all_element_derivatives(
+    study: &Study,
+    c: &CaseSpec,
+    model: &Model,
+    structure: &Structure,
+) -> Result<Derivatives, String> {
+    if study.sensitivities.is_empty() || !matches!(study.source, crate::ModelSource::Thesis(_)) {
+        return Ok((study.sensitivities.iter().map(|n| (n.clone(), None)).collect(), None));
+    }
+    let mut note = None;
+    let out = study
+        .sensitivities
+        .iter()
+        .map(|name| {
+            let p = Param::parse(name).ok_or_else(|| format!("sensitivity: unknown parameter {name}"))?;
+            Ok((
+                name.clone(),
+                element_derivatives(study, c, p, model, structure, &mut note)?,
+            ))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    Ok((out, note))
+}
+
+/// `a^T (dK/dp) b` from element derivative matrices.
+fn stiffness_form(structure: &Structure, derivatives: &[ElementDerivative], a: &[f64], b: &[f64]) -> f64 {
+    derivatives
+        .iter()
+        .map(|d| element_form(&structure.map, &d.nodes, &d.dk, a, b))
+        .sum()
 }
 
 /// The one field in which two cards of the same element differ, with its change (deg per
@@ -356,14 +479,14 @@ fn angle_change(
 /// why they are missing where they are.
 pub(crate) type Sensitivities = (Vec<(String, Option<f64>)>, Option<String>);
 
-/// The sensitivities of case `c`'s divergence root `q` (model pressure) with right
-/// eigenvector `x`: `dq/dp` in model pressure per unit parameter for each requested name
-/// (`None` where the case has no such parameter), or a note where the root is repeated.
+/// The sensitivities of a divergence root `q` (model pressure) with right eigenvector `x`,
+/// from the parameters' element derivatives `derivs` ([`all_element_derivatives`]):
+/// `dq/dp` in model pressure per unit parameter for each requested name (`None` where the
+/// case has no such parameter), or a note where the root is repeated.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn divergence(
     study: &Study,
-    c: &CaseSpec,
-    model: &Model,
+    derivs: &Derivatives,
     structure: &Structure,
     rows: &SplineMatrix,
     system: &AeroelasticSystem,
@@ -397,12 +520,13 @@ pub(crate) fn divergence(
             adj.left_residual
         ));
     }
-    let mut out = Vec::with_capacity(names.len());
-    let mut note = None;
-    for name in names {
-        let p = Param::parse(name).ok_or_else(|| format!("sensitivity: unknown parameter {name}"))?;
-        let form = stiffness_form(study, c, p, model, structure, &adj.a, &adj.b, &mut note)?;
-        out.push((name.clone(), form.map(|f| adj.dq(f))));
-    }
-    Ok((out, note))
+    let out = derivs
+        .0
+        .iter()
+        .map(|(name, d)| {
+            let form = d.as_ref().map(|d| stiffness_form(structure, d, &adj.a, &adj.b));
+            (name.clone(), form.map(|f| adj.dq(f)))
+        })
+        .collect();
+    Ok((out, derivs.1.clone()))
 }

@@ -7,7 +7,9 @@
 //! param_<key>...   (one per extra study parameter, keys sorted)
 //! diverges, q, q_psi, speed_fts, speed, ratio,
 //! flutter_speed, flutter_speed_fts, flutter_hz   (only when the study asks for flutter)
-//! dq_psi_d_<name>, ...                            (with [output] sensitivities, by name)
+//! dq_psi_d_<name>, ...                            (with [output] sensitivities, by name;
+//!                                                  with flutter also dflutter_hz_d_<name>
+//!                                                  and dflutter_speed_d_<name>, all sorted)
 //! root<i>_q, root<i>_imag, root<i>_kind ...   (i = 1.. the most roots any case reports)
 //! error
 //! ```

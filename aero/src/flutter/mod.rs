@@ -247,6 +247,10 @@ pub struct Crossing {
     /// The modal eigenvector there (largest component 1): the flutter mode, or for
     /// divergence the real null vector of `K - q Re Q(0)`.
     pub shape: DVector<C64>,
+    /// Whether the refinement met `g = 0` (`false`: the bracket closed on a jump of the
+    /// tracked damping, where the branch passes from one root to another: the crossing is
+    /// that velocity, and it has no derivative).
+    pub smooth: bool,
 }
 
 impl Crossing {
@@ -260,6 +264,7 @@ impl Crossing {
             k: r.k,
             dynamic_pressure: 0.5 * rho * r.velocity * r.velocity,
             shape: r.shape.clone(),
+            smooth: true,
         }
     }
 }
@@ -696,6 +701,7 @@ pub fn pk_crossings(
             let (mut vb, mut gb) = (z.velocity, z.damping);
             let mut best: Option<Row> = None;
             let mut side = 0;
+            let mut met = false;
             for _ in 0..80 {
                 let mut v = vb - gb * (vb - va) / (gb - ga);
                 if !(v > va.min(vb) && v < va.max(vb)) {
@@ -706,6 +712,9 @@ pub fn pk_crossings(
                     break;
                 }
                 let g = r.damping;
+                // a smooth zero leaves g at the PK iteration's noise (eps 1e-9 in k: ~1e-9);
+                // a jump between roots leaves the jump's size as the bracket closes
+                met = g.abs() <= 1e-6;
                 let done = g.abs() <= 1e-12 || (vb - va).abs() <= 1e-10 * v;
                 best = Some(r);
                 if done {
@@ -728,7 +737,9 @@ pub fn pk_crossings(
                 }
             }
             if let Some(r) = best {
-                out.push(Crossing::flutter(br.mode, &r, rho));
+                let mut x = Crossing::flutter(br.mode, &r, rho);
+                x.smooth = met;
+                out.push(x);
             }
         }
     }
@@ -776,6 +787,7 @@ pub fn pk_crossings(
                 k: 0.0,
                 dynamic_pressure: q,
                 shape: divergence_shape(sys, aero, q)?,
+                smooth: true,
             });
         }
     }

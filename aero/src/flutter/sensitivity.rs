@@ -59,7 +59,14 @@ pub fn crossing_derivatives(
 ) -> Result<Vec<CrossingDerivative>, FlutterError> {
     if x.kind != CrossingKind::Flutter {
         return Err(FlutterError::Input(
-            "flutter sensitivities: a divergence crossing is differentiated by the static adjoint".into(),
+            "a divergence crossing is differentiated by the static adjoint".into(),
+        ));
+    }
+    if !x.smooth {
+        return Err(FlutterError::Eigen(
+            "the tracked damping jumps from one root to another there (the crossing is where the branch changes \
+             roots, not a zero of g): no derivative"
+                .into(),
         ));
     }
     let n = sys.n();
@@ -67,7 +74,7 @@ pub fn crossing_derivatives(
     let omega = 2.0 * std::f64::consts::PI * x.frequency_hz;
     if !(k > 0.0 && omega > 0.0 && v > 0.0) {
         return Err(FlutterError::Input(format!(
-            "flutter sensitivities: the crossing at V = {v} has k = {k}, omega = {omega}: not an oscillatory root"
+            "the crossing has k = {k}, omega = {omega}: not an oscillatory root"
         )));
     }
     let s = C64::new(0.0, omega);
@@ -103,10 +110,10 @@ pub fn crossing_derivatives(
         .enumerate()
         .fold((0, f64::INFINITY), |a, (i, x)| if *x < a.1 { (i, *x) } else { a });
     let smax = sv.iter().copied().fold(0.0, f64::max);
-    if !(smin <= 1e-6 * smax) {
+    if smin.is_nan() || smin > 1e-6 * smax {
         return Err(FlutterError::Eigen(format!(
-            "flutter sensitivities: F is not singular at the crossing V = {v} (smallest singular value {:.1e} of \
-             the largest)",
+            "the damping does not pass zero smoothly there (the PK matrix is not singular at g = 0: smallest singular \
+             value {:.1e} of the largest; a jump between roots?): no derivative",
             smin / smax.max(f64::MIN_POSITIVE)
         )));
     }
@@ -116,7 +123,7 @@ pub fn crossing_derivatives(
     let alpha = form(&f_s);
     if alpha.norm() <= COALESCING * f_s.norm() * u.norm() * w.norm() {
         return Err(FlutterError::Eigen(format!(
-            "flutter sensitivities: the root at V = {v} coalesces with another (w^T F_s u = {:.1e}): no derivative",
+            "the root coalesces with another (w^T F_s u = {:.1e}): no derivative",
             alpha.norm()
         )));
     }
@@ -127,10 +134,10 @@ pub fn crossing_derivatives(
     let a_v = gamma - beta * (k / v);
     let det = a_w.re * a_v.im - a_v.re * a_w.im;
     let scale = a_w.norm() * a_v.norm();
-    if !(det.abs() > 1e-10 * scale) {
-        return Err(FlutterError::Eigen(format!(
-            "flutter sensitivities: the damping of the root at V = {v} touches zero without crossing: no derivative"
-        )));
+    if det.is_nan() || det.abs() <= 1e-10 * scale {
+        return Err(FlutterError::Eigen(
+            "the damping touches zero without crossing it: no derivative".into(),
+        ));
     }
     params
         .iter()
@@ -141,7 +148,7 @@ pub fn crossing_derivatives(
                 || d.gaf.shape() != (n, n)
             {
                 return Err(FlutterError::Input(
-                    "flutter sensitivities: a derivative of another size than the modal system".into(),
+                    "a derivative of another size than the modal system".into(),
                 ));
             }
             let dqr = d.gaf.map(|z| C64::from(z.re));

@@ -203,6 +203,11 @@ impl Structure {
         self.factor_shift
     }
 
+    /// PARAM WTMASS (the factor of every mass matrix).
+    pub fn wtmass(&self) -> f64 {
+        self.wtmass
+    }
+
     /// Number of solver (f-set) DOFs.
     pub fn n_f(&self) -> usize {
         self.map.n_f()

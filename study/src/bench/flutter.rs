@@ -134,6 +134,7 @@ pub fn run(z: &FlutterSize) -> Result<FlutterRow, JobError> {
         &unused,
         &basis,
         false,
+        &[],
         &mut |name| {
             laps.push((
                 name,
@@ -146,7 +147,8 @@ pub fn run(z: &FlutterSize) -> Result<FlutterRow, JobError> {
             last = Instant::now();
         },
     )
-    .map_err(usage)?;
+    .map_err(usage)?
+    .0;
     let total_s = start.elapsed().as_secs_f64();
     let mut stages: BTreeMap<String, StageTime> = st.0.into_iter().collect();
     stages.extend(laps.into_iter().map(|(n, t)| (n.to_string(), t)));

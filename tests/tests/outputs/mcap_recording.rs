@@ -442,6 +442,9 @@ fn optimize_recording_validates_and_is_reproducible() {
             speed_fts: if k == 1 { None } else { Some(756.3) },
             capped_speed_fts: 756.3,
             gradient: vec![1e-6],
+            flutter_speed_fts: Some(1020.5),
+            flutter_gradient: vec![-3.2],
+            objective_fts: 756.3,
         })
     };
     let records = vec![
@@ -457,9 +460,13 @@ fn optimize_recording_validates_and_is_reproducible() {
             speed_fts: Some(756.3),
             capped_speed_fts: 756.3,
             divergence_eliminated: false,
+            flutter_speed_fts: Some(1020.5),
+            flutter_constraint_met: Some(true),
+            objective_fts: 756.3,
             projected_gradient_norm: 5e-11,
             evaluations: 2,
             error: None,
+            stopped: None,
             best: true,
         }),
     ];

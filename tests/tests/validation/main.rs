@@ -41,6 +41,7 @@ mod dlm_steady_limit;
 mod dlm_theodorsen;
 mod dlm_two_d_limit;
 mod eigen_iterative;
+mod flutter_sensitivity;
 mod genel_flexibility;
 mod laminate_abd;
 mod macneal_harder_scordelis_lo;

@@ -83,7 +83,10 @@ fn fiber_optimum_is_at_least_the_best_of_the_thesis_grid() {
     let csv = wingdiv_study::optimize::history_csv(&report);
     let n: usize = report.cases.iter().flat_map(|c| &c.runs).map(|r| r.evaluations).sum();
     assert_eq!(csv.lines().count(), n + 1, "{csv}");
-    assert!(csv.starts_with("case,start,evaluation,fiber_deg,q_psi,speed_fts,capped_speed_fts,gradient_norm\n"));
+    assert!(csv.starts_with(
+        "case,start,evaluation,fiber_deg,q_psi,speed_fts,capped_speed_fts,gradient_norm,flutter_speed_fts,flutter_hz,\
+         objective_fts\n"
+    ));
 }
 
 #[test]
@@ -109,7 +112,17 @@ fn optimize_table_errors_name_their_line() {
     let bad = text.replace("max_evaluations = 60", "max_evaluations = 60\nobjective = \"flutter\"");
     let e = parse(&bad);
     assert!(
-        e.contains("only \"divergence\"") && e.contains(&format!("line {}", line_of(&bad, "objective"))),
+        e.contains("expected \"divergence\"") && e.contains(&format!("line {}", line_of(&bad, "objective"))),
+        "{e}"
+    );
+    // the flutter objective and constraint need the flutter analysis
+    let bad = text.replace(
+        "max_evaluations = 60",
+        "max_evaluations = 60\nmin_flutter_speed = 900.0",
+    );
+    let e = parse(&bad);
+    assert!(
+        e.contains("needs the flutter analysis") && e.contains(&format!("line {}", line_of(&bad, "min_flutter_speed"))),
         "{e}"
     );
     let bad = text.replace("variables = [\"fiber_deg\"]", "variables = [\"spar_deg\"]");
@@ -169,4 +182,109 @@ fn region_optimum_respects_the_change_limit_and_beats_one_angle() {
     let many = Study::parse(&text.replace("regions = 3 ", "regions = 7 "), "r.toml", Path::new(".")).expect("parses");
     let e = optimize(&many, false, &mut |_| {}).expect_err("refused");
     assert!(e.contains("regions = 7") && e.contains("6 bays"), "{e}");
+}
+
+/// The flutter objective (`examples/optimize_flutter.toml`: maximise min(U_D, U_F) over θ in
+/// [0, 50] with the analytic dU_F/dθ) on case 1 at 15 deg forward sweep, flutter-limited at
+/// its optimum (the built-in study's "Divergence and flutter"): the optimum is at least the
+/// best of the 5-degree grid of min(U_D, U_F) from the same study (tolerance 1e-9 relative,
+/// round-off: the grid points are designs SLSQP could stop at), its U_F and U_D are those of a
+/// plain study run at the optimum (1e-9), and at an optimum limited by one speed that
+/// speed's projected gradient is below 1e-2 ft/s per degree (SLSQP's ftol 1e-8 on U ~ 1e3
+/// ft/s). Then the flutter constraint: maximising U_D alone on case 2 at 25 deg (unconstrained
+/// optimum θ = 19.5 deg, U_D 1649 ft/s, U_F 1143 ft/s) with min_flutter_speed = 1200 ft/s
+/// (met for θ between about 22 and 36 deg, and below 10: the 2.5-degree grid) ends on the
+/// constraint's edge: U_F = 1200 ft/s (to 1e-4: SLSQP's feasibility tolerance), θ between 20
+/// and 25 deg, U_D below the unconstrained optimum.
+#[test]
+fn flutter_optimum_is_at_least_the_best_of_the_grid_and_the_constraint_holds() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/optimize_flutter.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let one = text
+        .replace("layup = [\"case1\", \"case2\"]", "layup = \"case1\"")
+        .replace("sweep_deg = [0, 15, 25, 35, 45]", "sweep_deg = 15");
+    let study = Study::parse(&one, "f.toml", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let report = optimize(&study, false, &mut |l| eprintln!("{l}")).unwrap_or_else(|e| panic!("{e}"));
+    let c = &report.cases[0];
+    let best = &c.runs[c.best.unwrap_or_else(|| panic!("{:?}", c.error))];
+    let limit = report.speed_limit_fts;
+    let grid_text = one
+        .replace("fiber_deg = 0\n", "fiber_deg = { from = 0, to = 50, step = 5 }\n")
+        .replace("sensitivities = [\"fiber_deg\"]", "sensitivities = []");
+    let grid = Study::parse(&grid_text, "grid.toml", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let rows = run(&grid, &RunOptions::default(), &mut ()).results;
+    let lower = |r: &wingdiv_core::results::CaseResult| {
+        r.speed_fts
+            .unwrap_or(limit)
+            .min(r.flutter_speed_fts.unwrap_or(limit))
+            .min(limit)
+    };
+    let grid_best = rows
+        .iter()
+        .map(|r| (r.fiber_deg.unwrap_or(0.0), lower(r)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .expect("grid rows");
+    eprintln!(
+        "optimum θ = {:.4} deg: min(U_D, U_F) {:.3} ft/s (U_D {:?}, U_F {:?}, {} evaluations, stationarity {:.1e}); grid \
+         best θ = {} deg, {:.3} ft/s",
+        best.x[0],
+        best.objective_fts,
+        best.speed_fts,
+        best.flutter_speed_fts,
+        best.evaluations,
+        best.projected_gradient_norm,
+        grid_best.0,
+        grid_best.1
+    );
+    assert!(
+        best.objective_fts >= grid_best.1 * (1.0 - 1e-9),
+        "{} < {}",
+        best.objective_fts,
+        grid_best.1
+    );
+    let mut at = study.cases[0].clone();
+    at.fiber_deg = Some(best.x[0]);
+    let plain = wingdiv_study::run_case(&study, &at);
+    assert!((lower(&plain) - best.objective_fts).abs() <= 1e-9 * best.objective_fts);
+    let (d, f) = (
+        best.capped_speed_fts,
+        best.flutter_speed_fts.unwrap_or(limit).min(limit),
+    );
+    if (d - f).abs() > 1e-3 * d && (0.0..50.0).contains(&best.x[0]) && best.x[0] > 0.0 {
+        assert!(best.projected_gradient_norm < 1e-2, "{}", best.projected_gradient_norm);
+    }
+    // the constraint
+    let two = text
+        .replace("layup = [\"case1\", \"case2\"]", "layup = \"case2\"")
+        .replace("sweep_deg = [0, 15, 25, 35, 45]", "sweep_deg = 25")
+        .replace(
+            "objective = \"divergence_and_flutter\"",
+            "objective = \"divergence\"\nmin_flutter_speed = 1200.0",
+        );
+    let constrained = Study::parse(&two, "c.toml", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let free = Study::parse(&two.replace("min_flutter_speed = 1200.0", ""), "u.toml", Path::new("."))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let pick = |s: &Study| {
+        let r = optimize(s, false, &mut |l| eprintln!("{l}")).unwrap_or_else(|e| panic!("{e}"));
+        let c = &r.cases[0];
+        c.runs[c.best.unwrap_or_else(|| panic!("{:?}", c.error))].clone()
+    };
+    let (cb, fb) = (pick(&constrained), pick(&free));
+    eprintln!(
+        "constrained θ = {:.4}: U_D {:?}, U_F {:?}; unconstrained θ = {:.4}: U_D {:?}",
+        cb.x[0], cb.speed_fts, cb.flutter_speed_fts, fb.x[0], fb.speed_fts
+    );
+    assert_eq!(cb.flutter_constraint_met, Some(true), "{cb:?}");
+    let uf = cb.flutter_speed_fts.expect("flutter in range");
+    assert!(
+        (uf - 1200.0).abs() <= 1e-4 * 1200.0,
+        "the constraint is active: U_F {uf}"
+    );
+    assert!((20.0..25.0).contains(&cb.x[0]), "{:?}", cb.x);
+    assert!(
+        cb.capped_speed_fts < fb.capped_speed_fts,
+        "{} vs {}",
+        cb.capped_speed_fts,
+        fb.capped_speed_fts
+    );
 }

@@ -41,10 +41,19 @@ pub struct OptimizeEvaluationMessage {
     pub q_psi: Option<f64>,
     /// U_D (ft/s); null where the wing does not diverge.
     pub speed_fts: Option<f64>,
-    /// min(U_D, U_limit) (ft/s): the objective.
+    /// min(U_D, U_limit) (ft/s): the objective of `objective = "divergence"`.
     pub capped_speed_fts: f64,
     /// Its gradient (ft/s per deg).
     pub gradient: Vec<f64>,
+    /// U_F (ft/s) where flutter is analysed and a crossing lies in the range; else null.
+    #[serde(default)]
+    pub flutter_speed_fts: Option<f64>,
+    /// dU_F/dx (ft/s per deg), where flutter is analysed (0 where capped); else empty.
+    #[serde(default)]
+    pub flutter_gradient: Vec<f64>,
+    /// The objective (ft/s): min(U_D, U_limit), or min(U_D, U_F, U_limit).
+    #[serde(default)]
+    pub objective_fts: f64,
 }
 
 /// `/optimize/run`: one start's outcome.
@@ -69,12 +78,24 @@ pub struct OptimizeRunMessage {
     pub capped_speed_fts: f64,
     /// Whether U_D there reaches the speed limit (or the wing does not diverge).
     pub divergence_eliminated: bool,
+    /// U_F there (ft/s); null: no crossing in range, or no flutter analysis.
+    #[serde(default)]
+    pub flutter_speed_fts: Option<f64>,
+    /// Whether U_F >= min_flutter_speed there (null: no constraint).
+    #[serde(default)]
+    pub flutter_constraint_met: Option<bool>,
+    /// The objective there (ft/s).
+    #[serde(default)]
+    pub objective_fts: f64,
     /// The projected gradient's norm there (ft/s per deg).
     pub projected_gradient_norm: f64,
     /// Objective evaluations.
     pub evaluations: usize,
-    /// Why the run stopped early, if it did.
+    /// Why the run has no result, if so.
     pub error: Option<String>,
+    /// Why the run stopped before SLSQP ended it (its design is the best it evaluated).
+    #[serde(default)]
+    pub stopped: Option<String>,
     /// Whether this is the case's best run.
     pub best: bool,
 }

@@ -804,7 +804,7 @@ pub fn summarize_rrd(path: &Path) -> Result<RrdSummary, String> {
 
 /// One evaluation of an optimisation (`wingdiv optimize`, optimize.rrd) under
 /// `optimize/case_<case>`, on the `iteration` timeline (the evaluation number within its run):
-/// the objective min(U_D, U_limit) as `U_D/start_<n>`, each variable as `x/<name>/start_<n>`,
+/// the objective min(U_D, U_limit) (or min(U_D, U_F, U_limit)) as `U_D/start_<n>`, each variable as `x/<name>/start_<n>`,
 /// and the design's wing and divergence mode as `start_<n>/wing` (when it diverges).
 #[allow(clippy::too_many_arguments)]
 pub fn log_optimize_evaluation(

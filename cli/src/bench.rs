@@ -45,8 +45,9 @@ pub struct BenchArgs {
     /// Run one stage only and merge it into `--out`/bench.json: `dlm` (the doublet-lattice
     /// influence matrix and LU against PanelAero and NASTRAN-95, about a minute) or `flutter`
     /// (a 118,572-DOF wing box, 2,040 boxes, 20 modes, 8 k, 50 velocities: input to flutter
-    /// speed; `--quick`: a small wing).
-    #[arg(long, value_parser = ["dlm", "flutter"])]
+    /// speed; `--quick`: a small wing) or `gradient` (dq_D in 100 parameters on a 98,892-DOF
+    /// wing against one analysis; `--quick`: 10 on a small wing).
+    #[arg(long, value_parser = ["dlm", "flutter", "gradient"])]
     only: Option<String>,
     /// Rebuild the figure and the Markdown from `--out`/bench.json and the comparison JSON
     /// (no run).
@@ -90,6 +91,8 @@ pub fn run(a: &BenchArgs) -> Result<()> {
         bench::read_report(&a.out)?
     } else if a.only.as_deref() == Some("flutter") {
         bench::run_flutter_only(&a.out, a.quick, &mut |l| eprintln!("{l}"))?
+    } else if a.only.as_deref() == Some("gradient") {
+        bench::run_gradient_only(&a.out, a.quick, &mut |l| eprintln!("{l}"))?
     } else if a.only.is_some() {
         bench::run_dlm_only(&a.out, a.quick, &mut |l| eprintln!("{l}"))?
     } else {

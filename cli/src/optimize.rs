@@ -102,16 +102,27 @@ pub fn run(a: &OptimizeArgs) -> Result<()> {
     for c in &report.cases {
         match c.best.and_then(|b| c.runs.get(b)) {
             Some(r) => println!(
-                "{}: {} = {:?} deg, U_D {}{}{}",
+                "{}: {} = [{}], U_D {}{}{}{}",
                 c.case,
                 c.variables.join(", "),
-                r.x.iter().map(|v| (v * 1e3).round() / 1e3).collect::<Vec<_>>(),
+                c.variables
+                    .iter()
+                    .zip(&r.x)
+                    .map(|(n, v)| if n.ends_with("_deg") {
+                        format!("{v:.3} deg")
+                    } else {
+                        format!("{v:.5}")
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 r.speed_fts.map_or("none".to_string(), |u| format!("{u:.1} ft/s")),
                 if r.divergence_eliminated {
                     format!(" (divergence eliminated up to {:.0} ft/s)", report.speed_limit_fts)
                 } else {
                     String::new()
                 },
+                r.mass_ratio
+                    .map_or(String::new(), |m| format!(", mass {m:.6} x the case's")),
                 match r.flutter_free {
                     None => String::new(),
                     Some(true) => format!(", no flutter up to {:.0} ft/s", report.speed_limit_fts),

@@ -16,9 +16,12 @@ use wingdiv_core::results::{CaseResult, DivergenceMode, ElementShape, GridShape,
 use wingdiv_core::results::{SkinKind, SplineKind, dash};
 use wingdiv_core::{BuiltModel, MassKind, NodeId, SolveOptions, Structure};
 
-/// Whether the generated structures need mass: natural modes for the recordings, or flutter.
+/// Whether the generated structures need mass: natural modes for the recordings, flutter, or
+/// the optimiser's mass constraint.
 pub fn needs_mass(study: &Study) -> bool {
-    study.natural_modes > 0 || study.flutter.is_some()
+    study.natural_modes > 0
+        || study.flutter.is_some()
+        || study.optimize.as_ref().is_some_and(|o| o.max_mass_ratio.is_some())
 }
 
 /// Whether the cases compute their divergence modes: the study stores them
@@ -284,11 +287,7 @@ pub(crate) fn run_group(
     >;
     let mut flutters: std::collections::BTreeMap<FlutterKey, Solved> = Default::default();
     // The element derivatives of the sensitivities, once for the group.
-    let derivatives = if study.sensitivities.is_empty() {
-        Ok((Vec::new(), None))
-    } else {
-        crate::sensitivity::all_element_derivatives(study, first, &cards, &structure)
-    };
+    let derivatives = crate::sensitivity::all_derivatives(study, first, &cards, &structure);
     for c in cases {
         if stop() {
             return;
@@ -300,11 +299,11 @@ pub(crate) fn run_group(
         match entry {
             Err(e) => r.error = Some(e.clone()),
             Ok((rows, apf)) => {
-                if let Err(e) = derivatives
-                    .as_ref()
-                    .map_err(Clone::clone)
-                    .and_then(|d| solve_case(study, c, eigen, &structure, d, &lattice, rows, apf, &natural, &mut r))
-                {
+                if let Err(e) = derivatives.as_ref().map_err(Clone::clone).and_then(|d| {
+                    solve_case(
+                        study, c, eigen, &structure, &cards, d, &lattice, rows, apf, &natural, &mut r,
+                    )
+                }) {
                     r.error = Some(e);
                 } else if let (Some(f), Some(basis), true) = (&study.flutter, &flutter_basis, c.flutter) {
                     let key = (
@@ -315,7 +314,8 @@ pub(crate) fn run_group(
                     let solved = flutters
                         .entry(key)
                         .or_insert_with(|| {
-                            let derivs = derivatives.clone()?.0;
+                            let derivs = derivatives.as_ref().map_err(Clone::clone)?;
+                            let sens = (!derivs.params.is_empty()).then_some((derivs, cards.as_ref()));
                             basis.as_ref().map_err(Clone::clone).and_then(|b| {
                                 crate::case_flutter::solve(
                                     study,
@@ -326,7 +326,7 @@ pub(crate) fn run_group(
                                     rows,
                                     b,
                                     computes_modes(study),
-                                    &derivs,
+                                    sens,
                                     &mut |_| {},
                                 )
                             })
@@ -411,6 +411,7 @@ fn solve_case(
     c: &CaseSpec,
     eigen: &EigenMethod,
     structure: &Structure,
+    cards: &wingdiv_core::model::Model,
     derivatives: &crate::sensitivity::Derivatives,
     lattice: &Lattice,
     rows: &SplineMatrix,
@@ -449,8 +450,17 @@ fn solve_case(
     r.speed_fts = Some(u_fts);
     r.speed = Some(u_fts / study.fts_per_speed);
     if !study.sensitivities.is_empty() {
-        let (values, note) =
-            crate::sensitivity::divergence(study, derivatives, structure, rows, &system, &roots, root.q, &root.mode)?;
+        let (values, note) = crate::sensitivity::divergence(
+            study,
+            derivatives,
+            cards,
+            structure,
+            rows,
+            &system,
+            &roots,
+            root.q,
+            &root.mode,
+        )?;
         let psi_per_model = study.pa_per_pressure / 6894.757293168361;
         r.sensitivities = values
             .into_iter()

@@ -119,9 +119,6 @@ pub(crate) fn spar_cap_grids(p: &crate::ThesisParams) -> Vec<NodeId> {
 /// derivative), and why they are missing where they are.
 pub(crate) type FlutterSensitivities = (Vec<(String, Option<(f64, f64)>)>, Option<String>);
 
-/// Each requested parameter's element derivatives (`None`: the case has no such parameter).
-pub(crate) type ParamDerivatives = [(String, Option<Vec<crate::sensitivity::ElementDerivative>>)];
-
 /// Solve the flutter of case `c`: see the module documentation. `shape` draws the flutter
 /// mode on the grids (for the recordings). `sens` asks for the flutter sensitivities of
 /// those parameters ([`crate::flutter_sensitivity`]). `lap` is told when each stage ends (`spline`:
@@ -137,7 +134,7 @@ pub(crate) fn solve(
     rows: &SplineMatrix,
     basis: &FlutterBasis,
     shape: bool,
-    sens: &ParamDerivatives,
+    sens: Option<(&crate::sensitivity::Derivatives, &wingdiv_core::model::Model)>,
     lap: &mut dyn FnMut(&'static str),
 ) -> Result<(CaseFlutter, FlutterSensitivities), String> {
     let settings = study
@@ -218,32 +215,33 @@ pub(crate) fn solve(
     // The mode derivatives of the parameters that have one (PK / PKNL on a k table only),
     // as extra columns of the box motion.
     let mut sens_note: Option<String> = None;
+    let names: Vec<String> = sens.map_or_else(Vec::new, |(d, _)| d.params.iter().map(|(n, _)| n.clone()).collect());
     let differentiable = !f.method.is_k() && !f.exact_k;
-    if !sens.is_empty() && !differentiable {
+    if !names.is_empty() && !differentiable {
         sens_note = Some(
             "flutter sensitivities: only the PK and PKNL methods on a k table are differentiated (not the K methods, \
              nor exact_k = true): the dflutter columns are empty"
                 .into(),
         );
     }
-    let with: Vec<usize> = if differentiable {
-        (0..sens.len()).filter(|i| sens[*i].1.is_some()).collect()
-    } else {
-        Vec::new()
-    };
-    let derivs: Vec<&[crate::sensitivity::ElementDerivative]> =
-        with.iter().filter_map(|i| sens[*i].1.as_deref()).collect();
-    let moved = if derivs.is_empty() {
-        Vec::new()
-    } else {
-        match crate::flutter_sensitivity::basis_derivatives(structure, basis, &derivs) {
-            Ok(v) => v,
+    // the parameters with a derivative (indices into `names`) and their basis derivatives
+    let mut with: Vec<usize> = Vec::new();
+    let mut moved = Vec::new();
+    if let (Some((d, model)), true) = (sens, differentiable) {
+        let phi_f = crate::flutter_sensitivity::modes_f(structure, basis);
+        let solved = d.mode_actions(model, structure, &phi_f).and_then(|actions| {
+            with = (0..actions.len()).filter(|i| actions[*i].is_some()).collect();
+            let used: Vec<&crate::sensitivity::ModeActions> = actions.iter().flatten().collect();
+            crate::flutter_sensitivity::basis_derivatives(structure, basis, &phi_f, &used)
+        });
+        match solved {
+            Ok(v) => moved = v,
             Err(e) => {
                 sens_note = Some(e);
-                Vec::new()
+                with.clear();
             }
         }
-    };
+    }
     let n_modes = basis.phi.len();
     let mut phi = basis.phi.clone();
     for d in &moved {
@@ -373,7 +371,7 @@ pub(crate) fn solve(
         }
     };
     let first = |kind: CrossingKind| crossings.iter().find(|x| x.kind == kind);
-    let mut values: Vec<(String, Option<(f64, f64)>)> = sens.iter().map(|(n, _)| (n.clone(), None)).collect();
+    let mut values: Vec<(String, Option<(f64, f64)>)> = names.iter().map(|n| (n.clone(), None)).collect();
     if let (Some(x), false) = (first(CrossingKind::Flutter), moved.is_empty()) {
         let diag = |v: &[f64]| DMatrix::from_fn(v.len(), v.len(), |i, j| if i == j { v[i] } else { 0.0 });
         let params: Vec<ModalDerivative> = moved

@@ -25,9 +25,8 @@
 //! velocity to differentiate at a fixed `k`; `exact_k` has no table derivative in `k`).
 
 use crate::case_flutter::FlutterBasis;
-use crate::sensitivity::ElementDerivative;
+use crate::sensitivity::ModeActions;
 use nalgebra::DVector;
-use wingdiv_core::assembly::{gather_element, scatter_element};
 use wingdiv_core::factor::Factor;
 use wingdiv_core::{MassKind, Structure};
 
@@ -44,27 +43,33 @@ pub(crate) struct BasisDerivative {
     pub(crate) phi: Vec<DVector<f64>>,
 }
 
+/// The basis' modes on the f-set.
+pub(crate) fn modes_f(structure: &Structure, basis: &FlutterBasis) -> Vec<Vec<f64>> {
+    basis
+        .phi
+        .iter()
+        .map(|p| structure.map.f_to_g.iter().map(|g| p[*g]).collect())
+        .collect()
+}
+
 /// Relative shift of the factor above each `omega_i^2`.
 const SHIFT: f64 = 1e-5;
 
-/// The basis derivatives of each parameter's element derivatives (module documentation).
+/// The basis derivatives of each parameter from its `dK phi_i` and `dM phi_i` (`phi` the
+/// basis on the f-set; module documentation).
 /// An error where two natural frequencies of the basis are within 1e-6 (their modes have no
 /// derivative) or a refinement does not converge.
 pub(crate) fn basis_derivatives(
     structure: &Structure,
     basis: &FlutterBasis,
-    params: &[&[ElementDerivative]],
+    phi: &[Vec<f64>],
+    params: &[&ModeActions],
 ) -> Result<Vec<BasisDerivative>, String> {
     let map = &structure.map;
     let nf = map.n_f();
     let k = &structure.k;
     let m = structure.mass_matrix(MassKind::Lumped);
     let n = basis.phi.len();
-    let phi: Vec<Vec<f64>> = basis
-        .phi
-        .iter()
-        .map(|p| map.f_to_g.iter().map(|g| p[*g]).collect())
-        .collect();
     let mul = |a: &wingdiv_core::assembly::SparseSym, x: &[f64]| {
         let mut y = vec![0.0; nf];
         a.mul_vec(x, &mut y);
@@ -94,19 +99,6 @@ pub(crate) fn basis_derivatives(
             }
         }
     }
-    // dK phi_i and dM phi_i per parameter and mode
-    let apply = |d: &[ElementDerivative], v: &[f64], mass: bool| -> Vec<f64> {
-        let mut out = vec![0.0; nf];
-        for e in d {
-            let Some(mat) = (if mass { e.dm.as_ref() } else { Some(&e.dk) }) else {
-                continue;
-            };
-            let ve = DVector::from_vec(gather_element(map, &e.nodes, v));
-            let y = mat * ve;
-            scatter_element(map, &e.nodes, y.as_slice(), &mut out);
-        }
-        out
-    };
     let mut out: Vec<BasisDerivative> = params
         .iter()
         .map(|_| BasisDerivative {
@@ -124,10 +116,9 @@ pub(crate) fn basis_derivatives(
             .iter()
             .zip(out.iter_mut())
             .map(|(d, o)| {
-                let dk = apply(d, &phi[i], false);
-                let dm = apply(d, &phi[i], true);
-                let dki = dot(&phi[i], &dk);
-                let dmi = dot(&phi[i], &dm);
+                let (dk, dm) = (&d.0[i], &d.1[i]);
+                let dki = dot(&phi[i], dk);
+                let dmi = dot(&phi[i], dm);
                 let dw2 = (dki - w2 * dmi) / mi;
                 o.mass[i] = dmi;
                 o.stiffness[i] = dki;

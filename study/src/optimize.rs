@@ -20,6 +20,10 @@
 //! min_flutter_speed = 1000.0    # the study's speed unit: the constraint U_F >= it (needs
 //!                               # [flutter]; a design without flutter below the speed limit
 //!                               # meets it)
+//! max_mass_ratio = 1.0          # the constraint: the wing's mass at most this times the case's
+//!                               # own (with member sizes among the variables, e.g.
+//!                               # variables = ["fiber_deg", "t_ply_in", "a_spar_cap_in2"],
+//!                               # lower and upper then one per variable, in the study's units)
 //! ```
 //! Every case of the study's `[[cases]]` is optimised on its own (a composite layup of the
 //! generated wing: its fiber angle, or its plies' angles with the rest of its layup fixed).
@@ -31,6 +35,11 @@
 //!   flutter    U_F of the study's [flutter] analysis (no crossing up to the limit: U_F counts
 //!              as the limit; the velocities must reach it); min_flutter_speed adds
 //!              (U_min - min(U_F, U_limit)) / U_limit <= 0
+//!   mass       m = the lumped mass of every element (the generator's mass model), exact
+//!              derivative in a member size from four models (a cubic in the size, as the
+//!              stiffness); max_mass_ratio adds m / m_case - ratio <= 0
+//!   scaling    with member sizes, SLSQP works on each variable scaled to [0, 1] by its bounds
+//!              (a thickness and an angle differ by four orders of magnitude)
 //!   gradient   dU_D/dz = U_D / (2 q_D) dq_D/dz, dq_D/dz by the adjoint; dU_F/dz by the PK
 //!              eigenvalue derivative (crate::flutter_sensitivity); 0 where capped
 //!   optimiser  SLSQP (Kraft 1988; the `slsqp` crate, a pure-Rust port of NLopt's): the
@@ -77,6 +86,8 @@ pub struct OptimizeTable {
     pub regions: Option<Spanned<i64>>,
     /// The largest change of fiber angle between neighbouring regions (deg; default none).
     pub max_region_change: Option<Spanned<f64>>,
+    /// The mass constraint: at most this times the case's own mass.
+    pub max_mass_ratio: Option<Spanned<f64>>,
 }
 
 /// The optimisation request, checked.
@@ -104,6 +115,8 @@ pub struct Optimize {
     pub objective: Objective,
     /// The flutter constraint U_F >= it (ft/s).
     pub min_flutter_speed_fts: Option<f64>,
+    /// The mass constraint m <= it times the case's own mass.
+    pub max_mass_ratio: Option<f64>,
 }
 
 /// What the optimiser maximises.
@@ -202,21 +215,39 @@ impl Optimize {
                 ));
             }
         }
-        if let Some(Some(Param::Dimension(d))) = params.iter().find(|p| matches!(p, Some(Param::Dimension(_)))) {
-            problems.push(located(
-                at,
-                ErrorClass::Unsupported,
-                format!(
-                    "[optimize] variables: {d} is a member size; sizes change the mass, and the optimiser has no mass \
-                     constraint yet: optimise ply angles (fiber_deg or ply<k>_deg)"
-                ),
-            ));
-        }
-        if params.contains(&Some(Param::FiberDeg)) && names.len() > 1 {
+        let sizes = params.iter().any(|p| matches!(p, Some(Param::Dimension(_))));
+        let angles_n = params
+            .iter()
+            .filter(|p| !matches!(p, Some(Param::Dimension(_))))
+            .count();
+        if params.contains(&Some(Param::FiberDeg)) && angles_n > 1 {
             problems.push(located(
                 at,
                 ErrorClass::Range,
                 "[optimize] variables: fiber_deg moves the plies that follow it; optimise either it alone or ply angles",
+            ));
+        }
+        if sizes && (regions > 1 || params.iter().any(|p| matches!(p, Some(Param::FiberRegion { .. })))) {
+            problems.push(located(
+                at,
+                ErrorClass::Unsupported,
+                "[optimize] variables: member sizes with per-region angles are not implemented (sizes go with fiber_deg \
+                 or ply angles)",
+            ));
+        }
+        let per_variable = |v: &Option<Spanned<Value>>| match v.as_ref().map(|v| v.get_ref()) {
+            Some(Value::Array(a)) => a.len() == names.len(),
+            _ => false,
+        };
+        if sizes && !(per_variable(&t.lower) && per_variable(&t.upper)) {
+            problems.push(located(
+                t.lower.as_ref().map_or(at, |v| v.span().start),
+                ErrorClass::Missing,
+                format!(
+                    "[optimize]: with member sizes among the variables give lower and upper one per variable ({} values, \
+                     in the units of each: deg for angles, the study's length units for sizes)",
+                    names.len()
+                ),
             ));
         }
         let mut sorted = names.clone();
@@ -337,6 +368,16 @@ impl Optimize {
                 1e-8
             }
         };
+        let max_mass_ratio = t.max_mass_ratio.as_ref().map(|m| *m.get_ref());
+        if let Some(m) = &t.max_mass_ratio
+            && !(m.get_ref().is_finite() && *m.get_ref() > 0.0)
+        {
+            problems.push(located(
+                m.span().start,
+                ErrorClass::Range,
+                format!("[optimize] max_mass_ratio = {}: expected a positive ratio", m.get_ref()),
+            ));
+        }
         let objective = match t.objective.as_ref().map(|o| o.get_ref().as_str()) {
             None | Some("divergence") => Objective::Divergence,
             Some("divergence_and_flutter") => Objective::DivergenceAndFlutter,
@@ -413,6 +454,7 @@ impl Optimize {
             tolerance,
             objective,
             min_flutter_speed_fts: min_flutter.map(|m| m * fts_per_speed),
+            max_mass_ratio,
         })
     }
 }
@@ -443,6 +485,10 @@ pub struct Evaluation {
     pub flutter_gradient: Vec<f64>,
     /// The objective (ft/s): min(U_D, U_limit), or with flutter in it min(U_D, U_F, U_limit).
     pub objective_fts: f64,
+    /// The wing's mass over the case's own, with the mass constraint.
+    pub mass_ratio: Option<f64>,
+    /// Its gradient (per unit variable), with the mass constraint.
+    pub mass_ratio_gradient: Vec<f64>,
     /// The divergence mode of the design, where the optimisation keeps modes (for the
     /// recordings) and the wing diverges.
     #[serde(skip)]
@@ -480,6 +526,9 @@ pub struct Run {
     pub flutter_constraint_met: Option<bool>,
     /// The objective there (ft/s).
     pub objective_fts: f64,
+    /// The wing's mass over the case's own there (with the mass constraint).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mass_ratio: Option<f64>,
     /// The projected gradient's norm there (ft/s per deg): 0 at a KKT point of the bounds
     /// (with `max_region_change` an active limit leaves it non-zero).
     pub projected_gradient_norm: f64,
@@ -529,6 +578,9 @@ pub struct OptimizeReport {
     /// The flutter constraint (ft/s), if any.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_flutter_speed_fts: Option<f64>,
+    /// The mass constraint (ratio to the case's own mass), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_mass_ratio: Option<f64>,
     /// Lower bounds (deg).
     pub lower: Vec<f64>,
     /// Upper bounds (deg).
@@ -540,6 +592,24 @@ pub struct OptimizeReport {
 /// The case at design `x`.
 fn design(c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<CaseSpec, String> {
     let mut d = c.clone();
+    // member sizes: the model source's parameters
+    let mut angle_vars = Vec::new();
+    let mut angle_x = Vec::new();
+    for (p, v) in vars.iter().zip(x) {
+        match p {
+            Param::Dimension(name) => {
+                d.params.insert(name.to_string(), *v);
+            }
+            _ => {
+                angle_vars.push(*p);
+                angle_x.push(*v);
+            }
+        }
+    }
+    let (vars, x) = (angle_vars.as_slice(), angle_x.as_slice());
+    if vars.is_empty() {
+        return Ok(d);
+    }
     if vars == [Param::FiberDeg] {
         d.fiber_deg = Some(x[0]);
         return Ok(d);
@@ -563,6 +633,47 @@ fn design(c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<CaseSpec, String> {
     }
     d.layup = Layup::Plies(angles.into_iter().map(crate::values::Ply::Fixed).collect());
     Ok(d)
+}
+
+/// The wing's mass at case `c` (model mass units): every element's lumped mass (the
+/// translational diagonal, node by node), WTMASS applied.
+fn wing_mass(study: &Study, c: &CaseSpec) -> Result<f64, String> {
+    let (built, _, _) = crate::case_model(study, c)?;
+    let wtmass = built.model.param_real("WTMASS", 1.0);
+    let mut total = 0.0;
+    for e in built.built_elements.iter() {
+        let n = 6 * e.nodes().len();
+        let mut m = nalgebra::DMatrix::zeros(n, n);
+        if e.mass(wingdiv_core::MassKind::Lumped, &mut m) {
+            total += (0..e.nodes().len()).map(|a| m[(6 * a, 6 * a)]).sum::<f64>();
+        }
+    }
+    Ok(total * wtmass)
+}
+
+/// The wing's mass at design `x` and its gradient: 0 in an angle, in a member size exact from
+/// four models (the mass is a cubic in the size at most: Lagrange, as the stiffness's).
+fn mass_and_gradient(study: &Study, c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<(f64, Vec<f64>), String> {
+    let d = design(c, vars, x)?;
+    let m = wing_mass(study, &d)?;
+    let (nodes, dl) = crate::sensitivity::cubic_derivative_weights();
+    let mut g = vec![0.0; vars.len()];
+    for (k, p) in vars.iter().enumerate() {
+        if let Param::Dimension(_) = p {
+            let mut sum = 0.0;
+            for (s, w) in nodes.iter().zip(dl) {
+                let mut xs = x.to_vec();
+                xs[k] = x[k] * s;
+                sum += w * if *s == 1.0 {
+                    m
+                } else {
+                    wing_mass(study, &design(c, vars, &xs)?)?
+                };
+            }
+            g[k] = sum / x[k];
+        }
+    }
+    Ok((m, g))
 }
 
 /// A gradient from the case's sensitivity columns (`column` of each variable), times
@@ -591,8 +702,16 @@ fn gradient_of(
         .collect()
 }
 
-/// Evaluate the capped U_D (and with flutter the capped U_F) and their gradients at `x`.
-fn evaluate(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, x: &[f64]) -> Result<Evaluation, String> {
+/// Evaluate the capped U_D (and with flutter the capped U_F, with the mass constraint the
+/// mass ratio to `mass_ref`) and their gradients at `x`.
+fn evaluate(
+    study: &Study,
+    c: &CaseSpec,
+    vars: &[Param],
+    o: &Optimize,
+    mass_ref: Option<f64>,
+    x: &[f64],
+) -> Result<Evaluation, String> {
     let d = design(c, vars, x)?;
     let r = run_case(study, &d);
     if let Some(e) = &r.error {
@@ -617,6 +736,13 @@ fn evaluate(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, x: &[f64]
     } else {
         (None, Vec::new())
     };
+    let (mass_ratio, mass_ratio_gradient) = match mass_ref {
+        Some(m0) => {
+            let (m, g) = mass_and_gradient(study, c, vars, x)?;
+            (Some(m / m0), g.iter().map(|v| v / m0).collect())
+        }
+        None => (None, Vec::new()),
+    };
     let objective_fts = match (o.objective, capped_flutter) {
         (Objective::DivergenceAndFlutter, Some(f)) => capped.min(f),
         _ => capped,
@@ -633,6 +759,8 @@ fn evaluate(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, x: &[f64]
         capped_flutter_fts: capped_flutter,
         flutter_gradient,
         objective_fts,
+        mass_ratio,
+        mass_ratio_gradient,
         mode: r.mode,
     })
 }
@@ -695,22 +823,28 @@ struct RunData<'a> {
     c: &'a CaseSpec,
     vars: &'a [Param],
     o: &'a Optimize,
+    mass_ref: Option<f64>,
+    /// Each variable's (lower, upper - lower): SLSQP sees (x - lower) / range with member
+    /// sizes, x itself without (range 1, lower 0).
+    scale: Vec<(f64, f64)>,
     history: Vec<Evaluation>,
     error: Option<String>,
 }
 
 impl RunData<'_> {
-    /// The evaluation at design `x` (the last one again when SLSQP asks for the same point
+    /// The evaluation at SLSQP's point `x` (scaled: [`RunData::scale`]; the last one again
+    /// when SLSQP asks for the same point
     /// from the objective and the constraints), by its index in the history; `None` after an
     /// error.
     fn at(&mut self, x: &[f64]) -> Option<usize> {
         if self.error.is_some() {
             return None;
         }
+        let x: Vec<f64> = x.iter().zip(&self.scale).map(|(z, (l, r))| l + r * z).collect();
         if let Some(i) = self.history.iter().rposition(|e| e.x == x) {
             return Some(i);
         }
-        match evaluate(self.study, self.c, self.vars, self.o, x) {
+        match evaluate(self.study, self.c, self.vars, self.o, self.mass_ref, &x) {
             Ok(mut e) => {
                 e.evaluation = self.history.len() + 1;
                 self.history.push(e);
@@ -725,23 +859,38 @@ impl RunData<'_> {
 }
 
 /// One run of SLSQP from `start`.
-fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[f64]) -> Run {
+fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, mass_ref: Option<f64>, start: &[f64]) -> Run {
     let n = start.len();
     let limit = o.speed_limit_fts;
     let epigraph = o.objective == Objective::DivergenceAndFlutter;
+    let scaled = vars.iter().any(|p| matches!(p, Param::Dimension(_)));
+    let scale: Vec<(f64, f64)> = o
+        .lower
+        .iter()
+        .zip(&o.upper)
+        .map(|(l, h)| if scaled { (*l, h - l) } else { (0.0, 1.0) })
+        .collect();
     let mut data = RunData {
         study,
         c,
         vars,
         o,
+        mass_ref,
+        scale: scale.clone(),
         history: Vec::new(),
         error: None,
     };
-    let mut bounds: Vec<(f64, f64)> = o.lower.iter().copied().zip(o.upper.iter().copied()).collect();
-    let mut z0 = start.to_vec();
+    let mut bounds: Vec<(f64, f64)> = if scaled {
+        vec![(0.0, 1.0); n]
+    } else {
+        o.lower.iter().copied().zip(o.upper.iter().copied()).collect()
+    };
+    let mut z0: Vec<f64> = start.iter().zip(&scale).map(|(x, (l, r))| (x - l) / r).collect();
     if epigraph {
         // t starts at the start's objective
-        let t0 = data.at(start).map_or(0.0, |i| data.history[i].objective_fts / limit);
+        let t0 = data
+            .at(&z0.clone())
+            .map_or(0.0, |i| data.history[i].objective_fts / limit);
         bounds.push((0.0, 1.0));
         z0.push(t0.clamp(0.0, 1.0));
     }
@@ -760,8 +909,8 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
             Some(i) => {
                 let e = &d.history[i];
                 if let Some(g) = g {
-                    for (gi, ei) in g.iter_mut().zip(&e.gradient) {
-                        *gi = -ei / limit;
+                    for ((gi, ei), (_, r)) in g.iter_mut().zip(&e.gradient).zip(&d.scale) {
+                        *gi = -ei * r / limit;
                     }
                 }
                 -e.capped_speed_fts / limit
@@ -790,8 +939,8 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
                         };
                         if let Some(g) = g {
                             zero(g);
-                            for (gi, ei) in g.iter_mut().zip(grad) {
-                                *gi = -ei / limit;
+                            for ((gi, ei), (_, r)) in g.iter_mut().zip(grad).zip(&d.scale) {
+                                *gi = -ei * r / limit;
                             }
                             if epigraph {
                                 g[n] = t_coef;
@@ -819,6 +968,32 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
     }
     if let Some(m) = o.min_flutter_speed_fts {
         cons.push(on_speed(0.0, m, true));
+    }
+    if let Some(ratio) = o.max_mass_ratio {
+        // m / m_case - ratio <= 0 (less the round-off slack)
+        cons.push(Box::new(
+            move |z: &[f64], g: Option<&mut [f64]>, d: &mut &std::cell::RefCell<&mut RunData<'_>>| {
+                let mut d = d.borrow_mut();
+                match d.at(&z[..n]) {
+                    Some(i) => {
+                        let e = &d.history[i];
+                        if let Some(g) = g {
+                            zero(g);
+                            for ((gi, ei), (_, r)) in g.iter_mut().zip(&e.mass_ratio_gradient).zip(&d.scale) {
+                                *gi = ei * r;
+                            }
+                        }
+                        e.mass_ratio.unwrap_or(0.0) - ratio - SLACK
+                    }
+                    None => {
+                        if let Some(g) = g {
+                            zero(g);
+                        }
+                        0.0
+                    }
+                }
+            },
+        ));
     }
     // The region-change limit as linear inequalities, negative when met:
     // s (x_r - x_{r+1}) - max_change <= 0 for s = +1, -1.
@@ -858,12 +1033,20 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
         Err((s, x, _)) => (format!("{s:?}"), x),
     };
     x.truncate(n);
+    let mut x: Vec<f64> = x.iter().zip(&scale).map(|(z, (l, r))| l + r * z).collect();
     // A run whose analysis failed after some evaluations (a flutter crossing without a
     // derivative, say) is stopped there: its result is the best design it evaluated (meeting
     // the flutter constraint first), with the reason.
-    let met = |e: &Evaluation| match (o.min_flutter_speed_fts, e.capped_flutter_fts) {
-        (Some(m), Some(f)) => f >= m * (1.0 - 1e-6),
-        _ => true,
+    let met = |e: &Evaluation| {
+        let flutter = match (o.min_flutter_speed_fts, e.capped_flutter_fts) {
+            (Some(m), Some(f)) => f >= m * (1.0 - 1e-6),
+            _ => true,
+        };
+        let mass = match (o.max_mass_ratio, e.mass_ratio) {
+            (Some(max), Some(r)) => r <= max * (1.0 + 1e-6),
+            _ => true,
+        };
+        flutter && mass
     };
     let stopped = match (&data.error, data.history.is_empty()) {
         (Some(reason), false) => {
@@ -886,7 +1069,7 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
     // the history; evaluated once more only if it is not there.
     let last = match data.history.iter().rev().find(|e| e.x == x) {
         Some(e) => Ok(e.clone()),
-        None => evaluate(study, c, vars, o, &x),
+        None => evaluate(study, c, vars, o, mass_ref, &x),
     };
     let error = data.error.clone().or_else(|| last.as_ref().err().cloned());
     let e = last.ok();
@@ -910,6 +1093,7 @@ fn run_from(study: &Study, c: &CaseSpec, vars: &[Param], o: &Optimize, start: &[
                 .is_some_and(|f| f >= m * (1.0 - 1e-6))
         }),
         objective_fts: e.as_ref().map_or(0.0, |e| e.objective_fts),
+        mass_ratio: e.as_ref().and_then(|e| e.mass_ratio),
         speed_fts: e.as_ref().and_then(|e| e.speed_fts),
         q_psi: e.as_ref().and_then(|e| e.q_psi),
         capped_speed_fts: capped,
@@ -957,7 +1141,20 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
             runs: Vec::new(),
             error: None,
         };
-        let own: Option<Vec<f64>> = match (vars.as_slice(), c.layup.angles(c.fiber_deg.unwrap_or(0.0))) {
+        // the case's own design: its angles, and its member sizes as the source gives them
+        let size_of = |name: &str| -> Option<f64> {
+            let source = study.source.with_params(&c.params).ok()?;
+            let table = source.table();
+            let v = table.get(name)?;
+            v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+        };
+        let angle_vars: Vec<Param> = vars
+            .iter()
+            .copied()
+            .filter(|p| !matches!(p, Param::Dimension(_)))
+            .collect();
+        let angles_own: Option<Vec<f64>> = match (angle_vars.as_slice(), c.layup.angles(c.fiber_deg.unwrap_or(0.0))) {
+            ([], _) => Some(Vec::new()),
             (_, None) => None,
             ([Param::FiberDeg], Some(_)) => c.fiber_deg.map(|t| vec![t]),
             (v, Some(_)) if v.iter().all(|p| matches!(p, Param::FiberRegion { .. })) => {
@@ -971,8 +1168,21 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
                 })
                 .collect(),
         };
+        let own: Option<Vec<f64>> = angles_own.and_then(|a| {
+            let mut a = a.into_iter();
+            vars.iter()
+                .map(|p| match p {
+                    Param::Dimension(name) => size_of(name),
+                    _ => a.next(),
+                })
+                .collect()
+        });
         let Some(own) = own.filter(|_| matches!(study.source, crate::ModelSource::Thesis(_))) else {
-            out.error = Some("no ply angles to optimise (aluminum skins, or not the generated wing)".into());
+            out.error = Some(
+                "no ply angles to optimise (aluminum skins, or not the generated wing), or a member size the model \
+                 source does not give"
+                    .into(),
+            );
             log(&format!("{}: {}", c.label, out.error.as_deref().unwrap_or("")));
             cases.push(out);
             continue;
@@ -985,8 +1195,24 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
                     .collect(),
             ]
         });
+        let mass_ref = match o.max_mass_ratio {
+            None => None,
+            Some(_) => match wing_mass(&s, c) {
+                Ok(m) if m > 0.0 => Some(m),
+                Ok(_) => {
+                    out.error = Some("the wing has no mass: the mass constraint needs the mass model".into());
+                    cases.push(out);
+                    continue;
+                }
+                Err(e) => {
+                    out.error = Some(e);
+                    cases.push(out);
+                    continue;
+                }
+            },
+        };
         for st in &starts {
-            let r = run_from(&s, c, &vars, o, st);
+            let r = run_from(&s, c, &vars, o, mass_ref, st);
             log(&format!(
                 "{} from {:?}: {} after {} evaluations, x = {:?}, U_D = {}{}{}",
                 c.label,
@@ -1033,6 +1259,7 @@ pub fn optimize(study: &Study, modes: bool, log: &mut dyn FnMut(&str)) -> Result
         speed_limit_fts: o.speed_limit_fts,
         objective: o.objective,
         min_flutter_speed_fts: o.min_flutter_speed_fts,
+        max_mass_ratio: o.max_mass_ratio,
         lower: o.lower.clone(),
         upper: o.upper.clone(),
         cases,
@@ -1048,7 +1275,9 @@ pub fn history_csv(r: &OptimizeReport) -> String {
         out.push(',');
         out.push_str(names.get(k).map_or("x", String::as_str));
     }
-    out.push_str(",q_psi,speed_fts,capped_speed_fts,gradient_norm,flutter_speed_fts,flutter_hz,objective_fts\n");
+    out.push_str(
+        ",q_psi,speed_fts,capped_speed_fts,gradient_norm,flutter_speed_fts,flutter_hz,objective_fts,mass_ratio\n",
+    );
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
     for c in &r.cases {
         for (s, run) in c.runs.iter().enumerate() {
@@ -1059,13 +1288,14 @@ pub fn history_csv(r: &OptimizeReport) -> String {
                 }
                 let g = e.gradient.iter().map(|g| g * g).sum::<f64>().sqrt();
                 out.push_str(&format!(
-                    ",{},{},{},{g},{},{},{}\n",
+                    ",{},{},{},{g},{},{},{},{}\n",
                     opt(e.q_psi),
                     opt(e.speed_fts),
                     e.capped_speed_fts,
                     opt(e.flutter_speed_fts),
                     opt(e.flutter_hz),
-                    e.objective_fts
+                    e.objective_fts,
+                    opt(e.mass_ratio)
                 ));
             }
         }
@@ -1083,17 +1313,19 @@ pub fn report_md(r: &OptimizeReport, study: &Study) -> String {
         Objective::Divergence => "the divergence speed U_D",
         Objective::DivergenceAndFlutter => "the lower of the divergence speed U_D and the flutter speed U_F",
     };
+    let flutter_limit = r
+        .min_flutter_speed_fts
+        .map_or(String::new(), |m| format!("; constraint U_F >= {m:.0} ft/s"));
+    let mass_limit = r
+        .max_mass_ratio
+        .map_or(String::new(), |m| format!("; constraint mass <= {m} x the case's own"));
     let _ = writeln!(
         md,
         "{}. Objective: maximise {what}, capped at the speed limit {:.0} ft/s (a design at or above it, or one \
-         that does not diverge, is \"divergence eliminated up to the speed limit\"){}. Bounds {:?} to {:?} deg. \
-         optimum.json has every start; history.csv every evaluation.\n",
-        r.optimizer,
-        r.speed_limit_fts,
-        r.min_flutter_speed_fts
-            .map_or(String::new(), |m| format!("; constraint U_F >= {m:.0} ft/s")),
-        r.lower,
-        r.upper
+         that does not diverge, is \"divergence eliminated up to the speed limit\"){flutter_limit}{mass_limit}. \
+         Bounds {:?} to {:?} (deg for angles, model length units for sizes). optimum.json has every start; \
+         history.csv every evaluation.\n",
+        r.optimizer, r.speed_limit_fts, r.lower, r.upper
     );
     let flutter = r.objective == Objective::DivergenceAndFlutter || r.min_flutter_speed_fts.is_some();
     let _ = writeln!(

@@ -1,7 +1,9 @@
-//! Analytic sensitivities of the divergence root (issue 17, first rung): `dq_D/dp` for the
-//! generated wing's ply angles, by the adjoint of the divergence eigenproblem
+//! Analytic sensitivities of the divergence root (issue 17): `dq_D/dp` for the generated
+//! wing's ply angles and member sizes, by the adjoint of the divergence eigenproblem
 //! ([`wingdiv_aero::divergence::RootAdjoint`]: left and right eigenvectors, two solves on
-//! the stiffness factor) and the element stiffness derivatives, contracted element by element.
+//! the stiffness factor) and the element stiffness derivatives, contracted element by element
+//! (the flutter sensitivities, `crate::flutter_sensitivity`, use the same element
+//! derivatives, with the mass's).
 //!
 //! ```text
 //!   parameters   fiber_deg     the case's fiber angle theta (every ply that follows it, with
@@ -14,9 +16,13 @@
 //!                              whose property moves is a cubic in the size (membrane, shear
 //!                              ~ t, bending ~ t^3, rods ~ A): four builds at p (1 + j/4) give
 //!                              its derivative exactly (Lagrange), a fifth at 1.1 p checks it
-//!   dK_e/dp      for each skin element whose material angle field moves with p (found by
-//!                generating the wing with p + 1 deg and comparing the cards: the generator's
-//!                angle is affine in p): CLT's rotated lamina stiffness is exactly
+//!   dK_e/dp      for each skin element whose material angle is a ply angle: one probe wing,
+//!                every (bay, ply) angle moved by its own multiple of 1e-3 deg, tells each skin
+//!                element's bay, ply and sign (the generator's angle is affine in the ply
+//!                angle), and a parameter's slope per (bay, ply) gives its slope per element;
+//!                each element's dK_e/dphi is built once and shared by every angle parameter
+//!                (100 per-bay angles of a 98,892-DOF wing in 0.5 of one analysis:
+//!                `wingdiv bench --only gradient`). CLT's rotated lamina stiffness is exactly
 //!                Qbar(phi) = U0 + U1 cos 2phi + V1 sin 2phi + U2 cos 4phi + V2 sin 4phi, and the
 //!                element stiffness is linear in it, so K_e(phi) is that trigonometric
 //!                polynomial with matrix coefficients: five element builds at phi_j = phi +
@@ -30,12 +36,12 @@
 
 use crate::Study;
 use crate::expand::CaseSpec;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 use wingdiv_aero::divergence::{AeroelasticSystem, Roots, root_separation};
 use wingdiv_aero::spline::SplineMatrix;
 use wingdiv_core::MassKind;
 use wingdiv_core::Structure;
-use wingdiv_core::assembly::{MatrixKind, element_form, element_matrix_in_frames};
+use wingdiv_core::assembly::{MatrixKind, element_form, element_matrix_in_frames, gather_element, scatter_element};
 use wingdiv_core::card::Field;
 use wingdiv_core::model::Model;
 
@@ -173,9 +179,9 @@ fn dimension_derivatives(
         _ => wingdiv_core::generate::bannerman::Skin::Aluminum,
     };
     // nodes s_j of the cubic, and the check point
-    const NODES: [f64; 4] = [1.0, 1.25, 1.5, 1.75];
+    let (nodes, dl) = cubic_derivative_weights();
     const CHECK: f64 = 1.1;
-    let models: Vec<Model> = NODES
+    let models: Vec<Model> = nodes
         .iter()
         .chain(std::iter::once(&CHECK))
         .map(|s| {
@@ -184,25 +190,11 @@ fn dimension_derivatives(
             crate::case::thesis_wing(study, &cj, skin.clone())
         })
         .collect::<Result<_, _>>()?;
-    // d/ds of the Lagrange basis at s = 1
-    let dl: Vec<f64> = (0..4)
-        .map(|j| {
-            let mut sum = 0.0;
-            for m in (0..4).filter(|m| *m != j) {
-                let mut prod = 1.0 / (NODES[j] - NODES[m]);
-                for l in (0..4).filter(|l| *l != j && *l != m) {
-                    prod *= (1.0 - NODES[l]) / (NODES[j] - NODES[l]);
-                }
-                sum += prod;
-            }
-            sum
-        })
-        .collect();
     let at_check: Vec<f64> = (0..4)
         .map(|j| {
             (0..4)
                 .filter(|m| *m != j)
-                .map(|m| (CHECK - NODES[m]) / (NODES[j] - NODES[m]))
+                .map(|m| (CHECK - nodes[m]) / (nodes[j] - nodes[m]))
                 .product()
         })
         .collect();
@@ -284,6 +276,23 @@ fn dimension_derivatives(
     Ok(Some(out))
 }
 
+/// The nodes `s_j` (relative to the size) of a cubic in a member size and the weights of its
+/// exact derivative at `s = 1` from its values there (Lagrange): `f'(p) = sum_j w_j f(p s_j) / p`.
+pub(crate) fn cubic_derivative_weights() -> ([f64; 4], [f64; 4]) {
+    const NODES: [f64; 4] = [1.0, 1.25, 1.5, 1.75];
+    let mut dl = [0.0; 4];
+    for (j, d) in dl.iter_mut().enumerate() {
+        for m in (0..4).filter(|m| *m != j) {
+            let mut prod = 1.0 / (NODES[j] - NODES[m]);
+            for l in (0..4).filter(|l| *l != j && *l != m) {
+                prod *= (1.0 - NODES[l]) / (NODES[j] - NODES[l]);
+            }
+            *d += prod;
+        }
+    }
+    (NODES, dl)
+}
+
 /// The weights of the exact derivative at phi_0 of a trigonometric polynomial with harmonics
 /// 0, 2 and 4 (period pi) from its values at phi_0 + j pi/5, j = 0..5 (per radian).
 pub fn trig_derivative_weights() -> [f64; 5] {
@@ -307,128 +316,337 @@ pub(crate) struct ElementDerivative {
     pub(crate) dm: Option<DMatrix<f64>>,
 }
 
-/// The element derivative matrices of parameter `p` of case `c` (`None`: the case has no
-/// such parameter, or no derivative, with `note` saying why): a member size by
-/// [`dimension_derivatives`]; an angle through the skin elements whose material angle moves
-/// with it, each differentiated exactly in its angle (module documentation; the mass does
-/// not depend on an angle, and is checked not to).
-pub(crate) fn element_derivatives(
-    study: &Study,
-    c: &CaseSpec,
-    p: Param,
-    model: &Model,
-    structure: &Structure,
-    note: &mut Option<String>,
-) -> Result<Option<Vec<ElementDerivative>>, String> {
-    if let Param::Dimension(name) = p {
-        return dimension_derivatives(study, c, name, model, structure, note);
-    }
+/// One skin element whose material angle is a ply angle of the layup.
+#[derive(Debug, Clone)]
+struct AngleElement {
+    /// Its card.
+    card: wingdiv_core::card::Card,
+    /// The material angle's field.
+    field: usize,
+    /// The angle there (deg).
+    phi0: f64,
+    /// The bay whose ply angle it is.
+    bay: usize,
+    /// The ply (0-based).
+    ply: usize,
+    /// d(element angle)/d(ply angle): +1 or -1.
+    sign: f64,
+}
+
+/// The ply angle offset per code of the probe wing (deg): bay `k`, ply `p` moves by
+/// `(k n_plies + p + 1) PROBE` degrees, at most 1 deg for 100 bays of 10 plies.
+const PROBE: f64 = 1e-3;
+
+/// The skin elements of case `c` whose material angle is a ply angle, each with its bay and
+/// ply: found from one probe wing whose every (bay, ply) angle moves by its own amount
+/// (`None`: no plies, or not the generated wing).
+fn angle_elements(study: &Study, c: &CaseSpec, model: &Model) -> Result<Option<Vec<AngleElement>>, String> {
     let n_bays = match &study.source {
         crate::ModelSource::Thesis(t) => t.n_bays as usize,
         _ => return Ok(None),
     };
-    let Some(slopes) = p.slopes(c, n_bays) else {
-        return Ok(None);
-    };
     let base = c.skin(n_bays);
-    let moved: Vec<Vec<f64>> = (0..n_bays)
+    if base.bay_angles(0).is_none() {
+        return Ok(None);
+    }
+    let n_plies = (0..n_bays)
+        .map(|k| base.bay_angles(k).map_or(0, <[f64]>::len))
+        .max()
+        .unwrap_or(0);
+    let probe: Vec<Vec<f64>> = (0..n_bays)
         .map(|k| {
-            let b = base.bay_angles(k).unwrap_or(&[]);
-            b.iter().zip(&slopes[k]).map(|(a, s)| a + s).collect()
+            base.bay_angles(k)
+                .unwrap_or(&[])
+                .iter()
+                .enumerate()
+                .map(|(p, a)| a + PROBE * (k * n_plies + p + 1) as f64)
+                .collect()
         })
         .collect();
-    let other = crate::case::thesis_wing(study, c, wingdiv_core::generate::bannerman::Skin::Bays(moved))?;
-    let weights = trig_derivative_weights();
+    let other = crate::case::thesis_wing(study, c, wingdiv_core::generate::bannerman::Skin::Bays(probe))?;
     let mut out = Vec::new();
     for (id, card) in &model.elements {
         let Some(moved_card) = other.elements.get(id) else {
-            return Err(format!("sensitivity: element {id} is missing from the moved wing"));
+            return Err(format!("sensitivity: element {id} is missing from the probe wing"));
         };
-        let Some((field, slope)) = angle_change(card, moved_card)? else {
+        let Some((field, d)) = angle_change(card, moved_card)? else {
             continue;
         };
+        let code = (d.abs() / PROBE).round();
+        if !(code >= 1.0 && code <= (n_bays * n_plies) as f64 && (d.abs() - code * PROBE).abs() <= 1e-6 * PROBE) {
+            return Err(format!(
+                "sensitivity: {} {id}'s material angle moves by {d} deg on the probe wing: not one ply's angle",
+                card.name
+            ));
+        }
+        let code = code as usize - 1;
         let phi0 = match card.fields.get(field) {
             Some(Field::Real(v)) => *v,
             Some(Field::Int(v)) => *v as f64,
             _ => 0.0,
         };
-        let mut dk: Option<DMatrix<f64>> = None;
-        let mut nodes = Vec::new();
-        let mut mass0: Option<DMatrix<f64>> = None;
-        for (j, w) in weights.iter().enumerate() {
-            let mut at = card.clone();
-            at.fields[field] = Field::Real(phi0 + 36.0 * j as f64);
-            let e = model
-                .build_card(&at, &structure.geometry)
-                .map_err(|e| format!("sensitivity: {e}"))?;
-            if !e.stiffness_linear_in_material() {
-                *note = Some(format!(
-                    "sensitivities: {} {} is not linear in its material (e.g. CQUAD4's condensed QM6 modes): its angle \
-                     derivative is not implemented; the angle sensitivities are left empty (CQUAD2 skins have them)",
-                    card.name, id
-                ));
-                return Ok(None);
-            }
-            nodes = e.nodes().to_vec();
-            let Some(k) = element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Stiffness) else {
-                continue;
-            };
-            // `w` is per radian of the element's angle; the parameter is in degrees.
-            let term = k * (w * slope * (std::f64::consts::PI / 180.0));
-            dk = Some(match dk {
-                Some(d) => d + term,
-                None => term,
-            });
-            if j < 2 {
-                let m = element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Mass(MassKind::Lumped));
-                match (&mass0, m) {
-                    (None, Some(m)) => mass0 = Some(m),
-                    (Some(m0), Some(m)) if (m0 - &m).amax() > 1e-12 * m0.amax() => {
-                        return Err(format!(
-                            "sensitivity: the mass of {} {id} changes with its material angle: an angle derivative \
-                             of the mass is not implemented",
-                            card.name
-                        ));
-                    }
-                    _ => {}
-                }
-            }
-        }
-        if let Some(dk) = dk {
-            out.push(ElementDerivative { nodes, dk, dm: None });
-        }
+        out.push(AngleElement {
+            card: card.clone(),
+            field,
+            phi0,
+            bay: code / n_plies,
+            ply: code % n_plies,
+            sign: d.signum(),
+        });
     }
     Ok(Some(out))
 }
 
-/// Each `[output] sensitivities` parameter's element derivatives (`None`: the case has no
-/// such parameter, or it has no derivative), and why they are missing where they are.
-pub(crate) type Derivatives = (Vec<(String, Option<Vec<ElementDerivative>>)>, Option<String>);
+/// An element's nodes and a matrix on their DOFs.
+type AngleMatrix = (Vec<wingdiv_core::NodeId>, DMatrix<f64>);
 
-/// The element derivatives of every `[output] sensitivities` parameter of case `c` (of a
-/// generated wing; a deck source has none).
-pub(crate) fn all_element_derivatives(
+/// `dK_e/dphi` of an angle element per degree of its material angle, exact (module
+/// documentation), with its nodes; `Ok(None)` where the element is not linear in its
+/// material. With `check_mass`, also checks that its mass does not move with the angle.
+fn angle_matrix(
+    model: &Model,
+    structure: &Structure,
+    a: &AngleElement,
+    check_mass: bool,
+) -> Result<Option<AngleMatrix>, String> {
+    let weights = trig_derivative_weights();
+    let mut dk: Option<DMatrix<f64>> = None;
+    let mut nodes = Vec::new();
+    let mut mass0: Option<DMatrix<f64>> = None;
+    for (j, w) in weights.iter().enumerate() {
+        let mut at = a.card.clone();
+        at.fields[a.field] = Field::Real(a.phi0 + 36.0 * j as f64);
+        let e = model
+            .build_card(&at, &structure.geometry)
+            .map_err(|e| format!("sensitivity: {e}"))?;
+        if !e.stiffness_linear_in_material() {
+            return Ok(None);
+        }
+        nodes = e.nodes().to_vec();
+        if check_mass && j < 2 {
+            let m = element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Mass(MassKind::Lumped));
+            match (&mass0, m) {
+                (None, Some(m)) => mass0 = Some(m),
+                (Some(m0), Some(m)) if (m0 - &m).amax() > 1e-12 * m0.amax() => {
+                    return Err(format!(
+                        "sensitivity: the mass of {} {} changes with its material angle: an angle derivative of the \
+                         mass is not implemented",
+                        a.card.name,
+                        e.id()
+                    ));
+                }
+                _ => {}
+            }
+        }
+        let Some(k) = element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Stiffness) else {
+            continue;
+        };
+        // `w` is per radian of the element's angle; the parameter is in degrees.
+        let term = k * (w * (std::f64::consts::PI / 180.0));
+        dk = Some(match dk {
+            Some(d) => d + term,
+            None => term,
+        });
+    }
+    Ok(dk.map(|d| (nodes, d)))
+}
+
+/// How one parameter moves the structure.
+#[derive(Debug, Clone)]
+pub(crate) enum ParamDerivative {
+    /// Element derivative matrices (a member size).
+    Elements(Vec<ElementDerivative>),
+    /// Material angles: (index of the angle element, deg per unit parameter).
+    Angles(Vec<(usize, f64)>),
+}
+
+/// Each `[output] sensitivities` parameter's derivative (`None`: the case has no such
+/// parameter, or it has no derivative), the angle elements they move, and why derivatives
+/// are missing where they are.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Derivatives {
+    /// By parameter name, in the study's order.
+    pub(crate) params: Vec<(String, Option<ParamDerivative>)>,
+    angles: Vec<AngleElement>,
+    /// Why some are missing.
+    pub(crate) note: Option<String>,
+}
+
+/// `dK phi_i` and `dM phi_i` (f-set) per mode, of one parameter.
+pub(crate) type ModeActions = (Vec<Vec<f64>>, Vec<Vec<f64>>);
+
+impl Derivatives {
+    /// For each angle element, the parameters that move it: (parameter index, deg per unit).
+    fn by_angle_element(&self) -> Vec<Vec<(usize, f64)>> {
+        let mut out = vec![Vec::new(); self.angles.len()];
+        for (p, (_, d)) in self.params.iter().enumerate() {
+            if let Some(ParamDerivative::Angles(list)) = d {
+                for (e, s) in list {
+                    out[*e].push((p, *s));
+                }
+            }
+        }
+        out
+    }
+
+    /// `a^T (dK/dp) b` per parameter (`None` where it has no derivative): each angle
+    /// element's derivative built once (in parallel) and shared by every angle parameter.
+    pub(crate) fn stiffness_forms(
+        &self,
+        model: &Model,
+        structure: &Structure,
+        a: &[f64],
+        b: &[f64],
+    ) -> Result<Vec<Option<f64>>, String> {
+        use rayon::prelude::*;
+        let users = self.by_angle_element();
+        let forms: Vec<Option<f64>> = self
+            .angles
+            .par_iter()
+            .zip(&users)
+            .map(|(e, u)| {
+                if u.is_empty() {
+                    return Ok(None);
+                }
+                Ok(angle_matrix(model, structure, e, false)?
+                    .map(|(nodes, dk)| element_form(&structure.map, &nodes, &dk, a, b)))
+            })
+            .collect::<Result<_, String>>()?;
+        let mut out: Vec<Option<f64>> = self
+            .params
+            .iter()
+            .map(|(_, d)| match d {
+                None => None,
+                Some(ParamDerivative::Angles(_)) => Some(0.0),
+                Some(ParamDerivative::Elements(list)) => Some(stiffness_form(structure, list, a, b)),
+            })
+            .collect();
+        for (f, u) in forms.iter().zip(&users) {
+            if let Some(f) = f {
+                for (p, s) in u {
+                    if let Some(o) = out[*p].as_mut() {
+                        *o += s * f;
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// `dK phi_i` and `dM phi_i` (f-set) per parameter and per mode of `phi` (f-set), `None`
+    /// for a parameter without a derivative: each angle element's derivative built once.
+    pub(crate) fn mode_actions(
+        &self,
+        model: &Model,
+        structure: &Structure,
+        phi: &[Vec<f64>],
+    ) -> Result<Vec<Option<ModeActions>>, String> {
+        let map = &structure.map;
+        let nf = map.n_f();
+        let zero = || vec![vec![0.0; nf]; phi.len()];
+        let mut out: Vec<Option<ModeActions>> = self
+            .params
+            .iter()
+            .map(|(_, d)| d.as_ref().map(|_| (zero(), zero())))
+            .collect();
+        let apply = |nodes: &[wingdiv_core::NodeId], mat: &DMatrix<f64>, scale: f64, into: &mut [Vec<f64>]| {
+            for (v, o) in phi.iter().zip(into.iter_mut()) {
+                let y = mat * DVector::from_vec(gather_element(map, nodes, v)) * scale;
+                scatter_element(map, nodes, y.as_slice(), o);
+            }
+        };
+        for (p, (_, d)) in self.params.iter().enumerate() {
+            if let (Some(ParamDerivative::Elements(list)), Some((dk, dm))) = (d, out[p].as_mut()) {
+                for e in list {
+                    apply(&e.nodes, &e.dk, 1.0, dk);
+                    if let Some(m) = &e.dm {
+                        apply(&e.nodes, m, 1.0, dm);
+                    }
+                }
+            }
+        }
+        for (e, u) in self.angles.iter().zip(self.by_angle_element()) {
+            if u.is_empty() {
+                continue;
+            }
+            let Some((nodes, dk)) = angle_matrix(model, structure, e, false)? else {
+                continue;
+            };
+            for (p, s) in u {
+                if let Some((k, _)) = out[p].as_mut() {
+                    apply(&nodes, &dk, s, k);
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The derivatives of every `[output] sensitivities` parameter of case `c` (of a generated
+/// wing; a deck source has none): member sizes by [`dimension_derivatives`]; angles through
+/// the angle elements ([`angle_elements`]: one probe wing), each differentiated exactly in its
+/// angle when used (module documentation; the mass does not depend on an angle, and is
+/// checked not to).
+pub(crate) fn all_derivatives(
     study: &Study,
     c: &CaseSpec,
     model: &Model,
     structure: &Structure,
 ) -> Result<Derivatives, String> {
-    if study.sensitivities.is_empty() || !matches!(study.source, crate::ModelSource::Thesis(_)) {
-        return Ok((study.sensitivities.iter().map(|n| (n.clone(), None)).collect(), None));
-    }
-    let mut note = None;
-    let out = study
+    let mut d = Derivatives {
+        params: study.sensitivities.iter().map(|n| (n.clone(), None)).collect(),
+        ..Default::default()
+    };
+    let n_bays = match &study.source {
+        crate::ModelSource::Thesis(t) if !study.sensitivities.is_empty() => t.n_bays as usize,
+        _ => return Ok(d),
+    };
+    let params: Vec<Param> = study
         .sensitivities
         .iter()
-        .map(|name| {
-            let p = Param::parse(name).ok_or_else(|| format!("sensitivity: unknown parameter {name}"))?;
-            Ok((
-                name.clone(),
-                element_derivatives(study, c, p, model, structure, &mut note)?,
-            ))
-        })
-        .collect::<Result<Vec<_>, String>>()?;
-    Ok((out, note))
+        .map(|n| Param::parse(n).ok_or_else(|| format!("sensitivity: unknown parameter {n}")))
+        .collect::<Result<_, _>>()?;
+    let angles_wanted = params.iter().any(|p| !matches!(p, Param::Dimension(_)));
+    let mut angles = if angles_wanted {
+        angle_elements(study, c, model)?
+    } else {
+        None
+    };
+    // the skin elements' stiffness must be linear in their material (CQUAD2), their mass
+    // independent of the angle: checked on the first
+    if let Some(first) = angles.as_ref().and_then(|a| a.first())
+        && angle_matrix(model, structure, first, true)?.is_none()
+    {
+        d.note = Some(format!(
+            "sensitivities: {} skins are not linear in their material (e.g. CQUAD4's condensed QM6 modes): their \
+             angle derivative is not implemented; the angle sensitivities are left empty (CQUAD2 skins have them)",
+            first.card.name
+        ));
+        angles = None;
+    }
+    for (k, p) in params.iter().enumerate() {
+        d.params[k].1 = match p {
+            Param::Dimension(name) => {
+                dimension_derivatives(study, c, name, model, structure, &mut d.note)?.map(ParamDerivative::Elements)
+            }
+            _ => match (&angles, p.slopes(c, n_bays)) {
+                (Some(list), Some(slopes)) => Some(ParamDerivative::Angles(
+                    list.iter()
+                        .enumerate()
+                        .filter_map(|(i, e)| {
+                            let s = e.sign * slopes.get(e.bay).and_then(|b| b.get(e.ply)).copied().unwrap_or(0.0);
+                            (s != 0.0).then_some((i, s))
+                        })
+                        .collect(),
+                )),
+                _ => None,
+            },
+        };
+    }
+    if let Some(a) = angles {
+        d.angles = a;
+    }
+    Ok(d)
 }
 
 /// `a^T (dK/dp) b` from element derivative matrices.
@@ -487,6 +705,7 @@ pub(crate) type Sensitivities = (Vec<(String, Option<f64>)>, Option<String>);
 pub(crate) fn divergence(
     study: &Study,
     derivs: &Derivatives,
+    model: &Model,
     structure: &Structure,
     rows: &SplineMatrix,
     system: &AeroelasticSystem,
@@ -520,13 +739,12 @@ pub(crate) fn divergence(
             adj.left_residual
         ));
     }
+    let forms = derivs.stiffness_forms(model, structure, &adj.a, &adj.b)?;
     let out = derivs
-        .0
+        .params
         .iter()
-        .map(|(name, d)| {
-            let form = d.as_ref().map(|d| stiffness_form(structure, d, &adj.a, &adj.b));
-            (name.clone(), form.map(|f| adj.dq(f)))
-        })
+        .zip(forms)
+        .map(|((name, _), f)| (name.clone(), f.map(|f| adj.dq(f))))
         .collect();
-    Ok((out, derivs.1.clone()))
+    Ok((out, derivs.note.clone()))
 }

@@ -30,7 +30,11 @@
 //! **Crossings**: a branch whose damping goes from `<= 0` to `> 0` between two listed
 //! velocities is refined by root-finding on `g(V) = 0` with further solves (bisection with
 //! the Illinois false-position step, PK; in `k` for the K methods), not by linear
-//! interpolation. A crossing of a real (zero-frequency) root is **divergence**, located
+//! interpolation. The bracket's ends are solved again to the refinement's eps first, and the
+//! bracket moved one row where the rows' damping (converged to the sweep's eps) put the sign
+//! change on the wrong side of a listed velocity. A refinement that closes on a jump of the
+//! tracked damping (the branch passing from one root to another) is flagged
+//! ([`Crossing::smooth`]). A crossing of a real (zero-frequency) root is **divergence**, located
 //! directly from `det(K - q Q_R(0)) = 0` ([`divergence_pressures`]).
 
 pub mod gaf;
@@ -665,8 +669,9 @@ pub fn pk_crossings(
     let divergence = divergence_pressures(sys, aero)?;
     let mut out = Vec::new();
     for br in branches {
-        for w in br.rows.windows(2) {
-            let (a, z) = (&w[0], &w[1]);
+        let rows = &br.rows;
+        for i in 0..rows.len().saturating_sub(1) {
+            let (a, z) = (&rows[i], &rows[i + 1]);
             if !(a.converged && z.converged && a.damping <= 0.0 && z.damping > G_NEUTRAL) || a.density != z.density {
                 continue;
             }
@@ -680,16 +685,15 @@ pub fn pk_crossings(
             if a.real {
                 continue;
             }
-            // Illinois false position on g(V) between the two rows, each g a PK solve
-            // started from the lower row.
-            let solve = |v: f64| -> Result<Row, FlutterError> {
+            // A PK solve at v to the refinement's eps, started from row `from`.
+            let solve_from = |from: &Row, v: f64| -> Result<Row, FlutterError> {
                 pk_root(
                     sys,
                     &m_inv,
                     aero,
                     Condition { rho, v, b },
-                    a.k * a.velocity / v,
-                    &a.shape,
+                    from.k * from.velocity / v,
+                    &from.shape,
                     scale,
                     &PkOptions {
                         eps: o.eps.min(1e-9),
@@ -697,8 +701,49 @@ pub fn pk_crossings(
                     },
                 )
             };
-            let (mut va, mut ga) = (a.velocity, a.damping);
-            let (mut vb, mut gb) = (z.velocity, z.damping);
+            // The rows' damping carries the sweep's eps in k: a zero within that noise of a
+            // listed velocity may lie on the other side of the row. The bracket's ends are
+            // solved again to the refinement's eps, and the bracket moved one row where the
+            // signs say the zero is beyond it.
+            let usable = |r: &Row| r.converged && !r.real && r.density == rho;
+            let ta = solve_from(a, a.velocity)?;
+            let (from, (va0, ga0), (vb0, gb0)) = if ta.real {
+                (a, (a.velocity, a.damping), (z.velocity, z.damping))
+            } else if ta.damping > 0.0 {
+                match i.checked_sub(1).map(|j| &rows[j]).filter(|p| usable(p)) {
+                    Some(p) => {
+                        let tp = solve_from(p, p.velocity)?;
+                        if !tp.real && tp.damping <= 0.0 {
+                            (p, (p.velocity, tp.damping), (a.velocity, ta.damping))
+                        } else {
+                            (a, (a.velocity, a.damping), (z.velocity, z.damping))
+                        }
+                    }
+                    None => (a, (a.velocity, a.damping), (z.velocity, z.damping)),
+                }
+            } else {
+                let tz = solve_from(a, z.velocity)?;
+                if !tz.real && tz.damping > 0.0 {
+                    (a, (a.velocity, ta.damping), (z.velocity, tz.damping))
+                } else {
+                    match rows.get(i + 2).filter(|n| usable(n)) {
+                        Some(n) if !tz.real => {
+                            let tn = solve_from(z, n.velocity)?;
+                            if !tn.real && tn.damping > 0.0 {
+                                (z, (z.velocity, tz.damping), (n.velocity, tn.damping))
+                            } else {
+                                (a, (a.velocity, a.damping), (z.velocity, z.damping))
+                            }
+                        }
+                        _ => (a, (a.velocity, a.damping), (z.velocity, z.damping)),
+                    }
+                }
+            };
+            // Illinois false position on g(V) in the bracket, each g a PK solve started from
+            // its lower row.
+            let solve = |v: f64| solve_from(from, v);
+            let (mut va, mut ga) = (va0, ga0);
+            let (mut vb, mut gb) = (vb0, gb0);
             let mut best: Option<Row> = None;
             let mut side = 0;
             let mut met = false;

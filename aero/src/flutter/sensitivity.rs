@@ -19,7 +19,7 @@
 
 use super::{Aerodynamics, Crossing, CrossingKind, FlutterError, ModalSystem};
 use crate::model::C64;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 /// The change of a modal system per unit parameter.
 #[derive(Debug, Clone)]
@@ -117,8 +117,23 @@ pub fn crossing_derivatives(
             smin / smax.max(f64::MIN_POSITIVE)
         )));
     }
-    let u = vt.row(imin).transpose().map(|z| z.conj());
-    let w = uu.column(imin).map(|z| z.conj());
+    // The SVD's vectors of the smallest singular value, refined by two steps of inverse
+    // iteration on the full-pivot LU of F and of F^T (the SVD alone leaves them to ~1e-6 in
+    // some directions of a nearly singular F)
+    let refine = |m: &DMatrix<C64>, mut x: DVector<C64>| -> DVector<C64> {
+        let lu = m.clone().full_piv_lu();
+        for _ in 0..2 {
+            match lu.solve(&x) {
+                Some(y) if y.iter().all(|z| z.re.is_finite() && z.im.is_finite()) && y.norm() > 0.0 => {
+                    x = &y / C64::from(y.norm());
+                }
+                _ => break,
+            }
+        }
+        x
+    };
+    let u = refine(&f, vt.row(imin).transpose().map(|z| z.conj()));
+    let w = refine(&f.transpose(), uu.column(imin).map(|z| z.conj()));
     let form = |m: &DMatrix<C64>| -> C64 { (w.transpose() * m * &u)[(0, 0)] };
     let alpha = form(&f_s);
     if alpha.norm() <= COALESCING * f_s.norm() * u.norm() * w.norm() {
@@ -234,6 +249,27 @@ mod tests {
             let sys = system();
             let aero = table(1.0, interpolation);
             let x = crossing(&sys, &aero);
+            // the derivative is a smooth function of the crossing: moving it by 1e-13 changes
+            // it by round-off (the null vectors are refined by inverse iteration; the SVD's
+            // alone moved it by 2e-6 here)
+            {
+                let dk = ModalDerivative {
+                    mass: DMatrix::zeros(2, 2),
+                    damping: DMatrix::zeros(2, 2),
+                    stiffness: sys.stiffness.clone(),
+                    gaf: DMatrix::zeros(2, 2),
+                };
+                let at = |dv: f64| {
+                    let mut y = x.clone();
+                    y.velocity *= 1.0 + dv;
+                    crossing_derivatives(&sys, &aero, &y, RHO, B, std::slice::from_ref(&dk)).expect("derivative")[0]
+                        .velocity
+                };
+                let d0 = at(0.0);
+                for dv in [-1e-12, -1e-13, 1e-13, 1e-12] {
+                    assert!((at(dv) - d0).abs() <= 1e-9 * d0.abs(), "{dv:e}: {} vs {d0}", at(dv));
+                }
+            }
             let zero = DMatrix::<f64>::zeros(2, 2);
             let zq = DMatrix::<C64>::zeros(2, 2);
             let mut k22 = zero.clone();

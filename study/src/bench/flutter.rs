@@ -134,7 +134,7 @@ pub fn run(z: &FlutterSize) -> Result<FlutterRow, JobError> {
         &unused,
         &basis,
         false,
-        &[],
+        None,
         &mut |name| {
             laps.push((
                 name,

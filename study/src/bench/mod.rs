@@ -20,6 +20,7 @@
 
 pub mod dlm;
 pub mod flutter;
+pub mod gradient;
 pub mod report;
 pub mod rows;
 
@@ -511,6 +512,14 @@ pub fn run_ladder(
         flutter::run(&flutter::FlutterSize::TARGET)?
     };
     log(&flutter::line(&flutter_row));
+    let gradient_row = gradient::run(
+        if o.quick || gradient_dofs(&gradient::GradientSize::TARGET) > o.max_dofs {
+            &gradient::GradientSize::QUICK
+        } else {
+            &gradient::GradientSize::TARGET
+        },
+    )?;
+    log(&gradient::line(&gradient_row));
     let mut fits = fits(&structure, &lattice);
     fits.extend(dlm_fits(&dlm_rows));
     Ok(BenchReport {
@@ -528,6 +537,7 @@ pub fn run_ladder(
         dlm: dlm_rows,
         dlm_yardsticks: None,
         flutter: Some(flutter_row),
+        gradient: Some(gradient_row),
         elapsed_s: started.elapsed().as_secs_f64(),
     })
 }
@@ -587,6 +597,28 @@ pub fn run_flutter_only(dir: &Path, quick: bool, log: &mut dyn FnMut(&str)) -> R
     Ok(v)
 }
 
+/// Run the gradient case alone (`wingdiv bench --only gradient`) and merge it into
+/// `dir`/bench.json's report (or a new one): the size, or
+/// [`gradient::GradientSize::QUICK`].
+pub fn run_gradient_only(dir: &Path, quick: bool, log: &mut dyn FnMut(&str)) -> Result<BenchReport, JobError> {
+    let mut v = existing_or_empty(dir, quick)?;
+    let row = gradient::run(if quick {
+        &gradient::GradientSize::QUICK
+    } else {
+        &gradient::GradientSize::TARGET
+    })?;
+    log(&gradient::line(&row));
+    v.gradient = Some(row);
+    Ok(v)
+}
+
+/// Grid DOFs of a gradient size (the generator's node count).
+fn gradient_dofs(z: &gradient::GradientSize) -> usize {
+    let rows = (z.n_bays * z.span_subdiv + 1) as usize;
+    let cols = (z.chord_subdiv + 1) as usize;
+    6 * 2 * rows * cols
+}
+
 /// The report in `dir`/bench.json, or an empty one.
 fn existing_or_empty(dir: &Path, quick: bool) -> Result<BenchReport, JobError> {
     if dir.join("bench.json").exists() {
@@ -607,6 +639,7 @@ fn existing_or_empty(dir: &Path, quick: bool) -> Result<BenchReport, JobError> {
         dlm: Vec::new(),
         dlm_yardsticks: None,
         flutter: None,
+        gradient: None,
         elapsed_s: 0.0,
     })
 }

@@ -573,6 +573,7 @@ pub fn markdown(v: &BenchReport, out: &Path, deck_e2e: Option<&DeckEndToEnd>) ->
             "flutter",
             flutter_text(v.flutter.as_ref(), super::flutter::read_yardsticks(out).as_ref()),
         ),
+        ("gradient", super::gradient::text(v.gradient.as_ref())),
         ("comparisons", comparison_text(&v.comparisons)),
         ("conclusions", conclusions(v)),
     ]);
@@ -709,6 +710,7 @@ mod tests {
             dlm: Vec::new(),
             dlm_yardsticks: None,
             flutter: None,
+            gradient: None,
             elapsed_s: 0.0,
         };
         let md = markdown(&v, Path::new("tools/bench"), None);

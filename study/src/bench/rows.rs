@@ -385,8 +385,40 @@ pub struct BenchReport {
     /// The flutter end-to-end case (`bench::flutter`; absent in reports from before it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flutter: Option<FlutterRow>,
+    /// The gradient case (`bench::gradient`; absent in reports from before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gradient: Option<GradientRow>,
     /// Wall time of the whole bench (s).
     pub elapsed_s: f64,
+}
+
+/// The gradient case (`bench::gradient`): `dq_D/dp` in 100 parameters against one analysis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GradientRow {
+    /// Bays of the wing (one parameter each).
+    pub n_bays: u32,
+    /// Elements per bay along the span.
+    pub span_subdiv: u32,
+    /// Elements across the chord.
+    pub chord_subdiv: u32,
+    /// Grid DOFs.
+    pub dofs: usize,
+    /// Parameters differentiated.
+    pub params: usize,
+    /// Threads.
+    pub threads: usize,
+    /// One divergence analysis, input to q_D (s).
+    pub analysis_s: f64,
+    /// The analysis with the gradient (s).
+    pub with_gradient_s: f64,
+    /// The gradient alone: the difference (s).
+    pub gradient_s: f64,
+    /// gradient / analysis.
+    pub ratio: f64,
+    /// q_D (psi).
+    pub q_psi: Option<f64>,
+    /// The sum of the per-bay derivatives: dq_psi/d(fiber_deg) of the whole skin (psi/deg).
+    pub sum_dq_psi_d_fiber_deg: f64,
 }
 
 /// The flutter end-to-end case (`bench::flutter`): input to flutter speed.

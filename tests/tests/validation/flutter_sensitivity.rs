@@ -186,3 +186,68 @@ fn flutter_sensitivity_columns_and_the_k_method() {
     let note = r[0].sensitivity_note.as_deref().unwrap_or("");
     assert!(note.contains("only the PK and PKNL methods"), "{note}");
 }
+
+/// A refined wing (the thesis' 6 bays, each 2 elements along the span, 12 modes; case 1
+/// CQUAD2 skins at θ = 20, 30 deg forward sweep: U_D 9113, U_F 869 ft/s; finer chordwise
+/// meshes put skin-panel modes among the lowest, which the spar-cap spline does not see, and
+/// no flutter below 2500 ft/s): the divergence and flutter sensitivities in the fiber angle, one
+/// region's angle (the third of four) and the ply thickness against Richardson central
+/// differences of the whole analysis, as on the thesis wing (same steps; tolerance 1e-6
+/// relative, of the larger of the derivative and the quantity per unit parameter; measured
+/// 2e-11 to 4.9e-9).
+#[test]
+fn sensitivities_on_a_refined_wing_match_central_differences() {
+    let names = ["fiber_deg", "fiber_deg_r3_of_4", "t_ply_in"];
+    let h = head(&names, 0.0)
+        .replace(
+            "[flight]",
+            "[model.thesis]\nspan_subdiv = 2\nchord_subdiv = 1\n[flight]",
+        )
+        .replace("modes = 8", "modes = 12");
+    let case = "[[cases]]\nlayup = \"case1\"\nskin_element = \"cquad2\"\nsweep_deg = 30\nfiber_deg = 20\n";
+    let s = study(&format!("{h}{case}"));
+    let r = &results(&s)[0];
+    let spec = s.cases[0].clone();
+    let v0 = wingdiv_core::generate::bannerman::WingDimensions::default().t_ply_in;
+    let at = |name: &str, dx: f64| {
+        let mut c = spec.clone();
+        match name {
+            "fiber_deg" => c.fiber_deg = Some(20.0 + dx),
+            "fiber_deg_r3_of_4" => c.region_fiber_deg = (0..4).map(|j| 20.0 + if j == 2 { dx } else { 0.0 }).collect(),
+            _ => {
+                c.params.insert(name.to_string(), v0 + dx);
+            }
+        }
+        wingdiv_study::run_case(&s, &c)
+    };
+    let (u, _) = crossing(r);
+    let q = r.q_psi.expect("diverges");
+    eprintln!("refined: q_D {q} psi, U_F {u} ft/s, note {:?}", r.sensitivity_note);
+    let mut worst: f64 = 0.0;
+    for name in names {
+        let step = if name == "t_ply_in" { 1e-3 * v0 } else { 0.02 };
+        let scale = if name == "t_ply_in" { v0 } else { 1.0 };
+        let both = |dx: f64| {
+            let c = at(name, dx);
+            let (uf, ff) = crossing(&c);
+            (uf, ff, c.q_psi.expect("diverges"))
+        };
+        let d = |h: f64| {
+            let (p, m) = (both(h), both(-h));
+            [
+                (p.0 - m.0) / (2.0 * h),
+                (p.1 - m.1) / (2.0 * h),
+                (p.2 - m.2) / (2.0 * h),
+            ]
+        };
+        let (a, b) = (d(step), d(2.0 * step));
+        let fd: Vec<f64> = (0..3).map(|i| (4.0 * a[i] - b[i]) / 3.0).collect();
+        check(r, name, (fd[0], fd[1]), scale, &mut worst);
+        let dq = r.sensitivities[&format!("dq_psi_d_{name}")].expect("a divergence derivative");
+        let e = (dq - fd[2]).abs() / fd[2].abs().max(q / scale);
+        eprintln!("refined dq_psi/d{name}: {dq:.10e} (FD {:.10e}, {e:.1e})", fd[2]);
+        worst = worst.max(e);
+        assert!(e < 1e-6, "{name}: {e:.2e}");
+    }
+    eprintln!("worst relative difference {worst:.1e}");
+}

@@ -85,7 +85,7 @@ fn fiber_optimum_is_at_least_the_best_of_the_thesis_grid() {
     assert_eq!(csv.lines().count(), n + 1, "{csv}");
     assert!(csv.starts_with(
         "case,start,evaluation,fiber_deg,q_psi,speed_fts,capped_speed_fts,gradient_norm,flutter_speed_fts,flutter_hz,\
-         objective_fts\n"
+         objective_fts,mass_ratio\n"
     ));
 }
 
@@ -194,8 +194,11 @@ fn region_optimum_respects_the_change_limit_and_beats_one_angle() {
 /// ft/s). Then the flutter constraint: maximising U_D alone on case 2 at 25 deg (unconstrained
 /// optimum θ = 19.5 deg, U_D 1649 ft/s, U_F 1143 ft/s) with min_flutter_speed = 1200 ft/s
 /// (met for θ between about 22 and 36 deg, and below 10: the 2.5-degree grid) ends on the
-/// constraint's edge: U_F = 1200 ft/s (to 1e-4: SLSQP's feasibility tolerance), θ between 20
-/// and 25 deg, U_D below the unconstrained optimum.
+/// constraint's edge: U_F = 1200 ft/s (to 1e-4), θ between 20 and 25 deg, U_D below the
+/// unconstrained optimum. 1200 ft/s is a listed velocity: the crossing sits on a row, where
+/// the rows' damping (converged to the sweep's eps) and the refinement's may disagree in sign;
+/// the refinement re-solves the bracket's ends and moves it (a bracket closed on the row
+/// would have no derivative).
 #[test]
 fn flutter_optimum_is_at_least_the_best_of_the_grid_and_the_constraint_holds() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/optimize_flutter.toml");
@@ -286,5 +289,106 @@ fn flutter_optimum_is_at_least_the_best_of_the_grid_and_the_constraint_holds() {
         "{} vs {}",
         cb.capped_speed_fts,
         fb.capped_speed_fts
+    );
+}
+
+/// Member sizes with the mass constraint (`examples/optimize_sizes.toml`: fiber angle, ply
+/// thickness and spar-cap area of case 2 at no more than the thesis wing's mass) at 35 deg
+/// forward sweep: the optimum meets the constraint (to 1e-6, SLSQP's feasibility), its U_D is
+/// at least the one-angle optimum at the thesis' sizes (that design is feasible: the angle
+/// does not move the mass), and the mass gradient is exact: the lumped mass is linear in the
+/// sizes, so between any two evaluations the change of the mass ratio is its gradient times
+/// the change of the design (to 1e-9).
+#[test]
+fn size_optimum_meets_the_mass_constraint_and_beats_one_angle() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/optimize_sizes.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let one = text.replace("sweep_deg = [15, 25, 35, 45]", "sweep_deg = 35");
+    let study = Study::parse(&one, "s.toml", Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let report = optimize(&study, false, &mut |l| eprintln!("{l}")).unwrap_or_else(|e| panic!("{e}"));
+    let c = &report.cases[0];
+    let best = &c.runs[c.best.unwrap_or_else(|| panic!("{:?}", c.error))];
+    let uniform_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/optimize_fiber.toml");
+    let uniform_text =
+        std::fs::read_to_string(&uniform_path).unwrap_or_else(|e| panic!("{}: {e}", uniform_path.display()));
+    let uniform = Study::parse(
+        &uniform_text
+            .replace("layup = [\"case1\", \"case2\"]", "layup = \"case2\"")
+            .replace("sweep_deg = [0, 15, 25, 35, 45]", "sweep_deg = 35"),
+        "u.toml",
+        Path::new("."),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let u = optimize(&uniform, false, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let ub = &u.cases[0].runs[u.cases[0].best.expect("a run")];
+    eprintln!(
+        "sizes: x = {:?}, U_D {:.3} ft/s, mass ratio {:?}, {} evaluations ({}); one angle: θ = {:?}, {:.3} ft/s",
+        best.x, best.capped_speed_fts, best.mass_ratio, best.evaluations, best.status, ub.x, ub.capped_speed_fts
+    );
+    let ratio = best.mass_ratio.expect("a mass ratio");
+    assert!(ratio <= 1.0 + 1e-6, "mass ratio {ratio}");
+    assert!(
+        best.capped_speed_fts >= ub.capped_speed_fts * (1.0 - 1e-6),
+        "{} < {}",
+        best.capped_speed_fts,
+        ub.capped_speed_fts
+    );
+    let h = &best.history;
+    assert!(h.len() >= 2);
+    for w in h.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let predicted: f64 = a
+            .mass_ratio_gradient
+            .iter()
+            .zip(a.x.iter().zip(&b.x))
+            .map(|(g, (x0, x1))| g * (x1 - x0))
+            .sum();
+        let actual = b.mass_ratio.expect("ratio") - a.mass_ratio.expect("ratio");
+        assert!((predicted - actual).abs() <= 1e-9, "{predicted} vs {actual}");
+    }
+    // member sizes need bounds per variable
+    let bad = text.replace("lower = [0.0, 0.004, 0.1]", "lower = 0.0");
+    let e = Study::parse(&bad, "s.toml", Path::new("."))
+        .expect_err("refused")
+        .to_string();
+    assert!(e.contains("one per variable"), "{e}");
+}
+
+/// Per-ply designs (`examples/optimize_plies.toml`: all ten ply angles, from case 2's thesis
+/// layup at θ = 0 and 20) on case 2 at 35 deg forward sweep: the optimum is at least the
+/// one-angle optimum (that design, seven plies at θ and the fixed 90/45/-45, is among the
+/// per-ply designs; tolerance 1e-6), and no start ends above the bounds.
+#[test]
+fn ply_optimum_beats_one_angle() {
+    let one_case = |t: &str| {
+        t.replace("layup = [\"case1\", \"case2\"]", "layup = \"case2\"")
+            .replace("sweep_deg = [0, 15, 25, 35, 45]", "sweep_deg = 35")
+    };
+    let read = |name: &str| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples").join(name);
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        Study::parse(&one_case(&text), name, Path::new(".")).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let best = |s: &Study| {
+        let r = optimize(s, false, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        let c = &r.cases[0];
+        c.runs[c.best.unwrap_or_else(|| panic!("{:?}", c.error))].clone()
+    };
+    let (p, u) = (best(&read("optimize_plies.toml")), best(&read("optimize_fiber.toml")));
+    eprintln!(
+        "plies {:?}: U_D {:.3} ft/s ({} evaluations); one angle θ = {:?}: {:.3} ft/s",
+        p.x.iter().map(|v| (v * 100.0).round() / 100.0).collect::<Vec<_>>(),
+        p.capped_speed_fts,
+        p.evaluations,
+        u.x,
+        u.capped_speed_fts
+    );
+    assert_eq!(p.x.len(), 10);
+    assert!(p.x.iter().all(|v| (-90.0..=90.0).contains(v)), "{:?}", p.x);
+    assert!(
+        p.capped_speed_fts >= u.capped_speed_fts * (1.0 - 1e-6),
+        "{} < {}",
+        p.capped_speed_fts,
+        u.capped_speed_fts
     );
 }

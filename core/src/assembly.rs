@@ -328,8 +328,16 @@ pub fn element_matrix_in_frames(geometry: &Geometry, e: &dyn Element, kind: Matr
     if !present {
         return None;
     }
+    element_to_nodal_frames(geometry, e, &mut k);
+    Some(k)
+}
+
+/// Rotate a matrix of element `e` (in the frame of [`Element::frame`]) to its nodes'
+/// displacement frames, as the assembler does.
+pub fn element_to_nodal_frames(geometry: &Geometry, e: &dyn Element, k: &mut DMatrix<f64>) {
     if e.frame() == MatrixFrame::Basic {
-        let rots: Vec<Option<Matrix3<f64>>> = nodes
+        let rots: Vec<Option<Matrix3<f64>>> = e
+            .nodes()
             .iter()
             .map(|nd| {
                 geometry
@@ -338,9 +346,8 @@ pub fn element_matrix_in_frames(geometry: &Geometry, e: &dyn Element, kind: Matr
                     .filter(|r| (r - Matrix3::identity()).amax() > 0.0)
             })
             .collect();
-        rotate_to_nodal_frames(&rots, &mut k);
+        rotate_to_nodal_frames(&rots, k);
     }
-    Some(k)
 }
 
 /// The g-set index of each of an element's DOFs (6 per node, in node order; `None` for a

@@ -86,6 +86,33 @@ pub trait Element: Send + Sync + std::fmt::Debug {
     fn stiffness_linear_in_material(&self) -> bool {
         false
     }
+    /// The derivative of the stiffness along a change of the element's material, given as
+    /// weights `w_j` on the same element built with other materials (`others`): for a
+    /// stiffness linear in its material that is `sum_j w_j K_j`; an element whose stiffness is
+    /// not linear (condensed internal modes) differentiates through its own construction
+    /// (CQUAD4: the Schur complement's derivative). Adds it into `k` (`6n x 6n`, zeroed, the
+    /// frame of [`Element::stiffness`]); `false` if the element cannot.
+    fn material_derivative(&self, others: &[(f64, &dyn Element)], k: &mut DMatrix<f64>) -> bool {
+        if !self.stiffness_linear_in_material() {
+            return false;
+        }
+        let n = k.nrows();
+        let mut buf = DMatrix::zeros(n, n);
+        for (w, e) in others {
+            if e.nodes().len() != self.nodes().len() {
+                return false;
+            }
+            buf.fill(0.0);
+            e.stiffness(&mut buf);
+            *k += &buf * *w;
+        }
+        true
+    }
+    /// The element as `Any` (for [`Element::material_derivative`] of one element type on
+    /// others of its type); `None` unless the type says so.
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        None
+    }
     /// Add the mass into `m` (`6n x 6n`, zeroed); `false` if the element has no mass.
     /// Structural mass is per unit of the model's mass unit before WTMASS scaling.
     fn mass(&self, kind: MassKind, m: &mut DMatrix<f64>) -> bool {

@@ -387,4 +387,92 @@ mod tests {
         assert!((mc.sum() - 3.0 * total).abs() <= 1e-12 * total);
         assert!(mc[(0, 6)] > 0.0 && mc[(0, 1)] == 0.0 && mc[(3, 3)] == 0.0);
     }
+
+    /// The material derivative through the QM6 condensation: a three-ply laminate (MAT8, plies
+    /// at 0, 45 and -30 deg to the element's THETA) on the warped quad with an offset, with
+    /// the default K6ROT springs and with the Hughes-Brezzi drilling term, and one MAT2 ply
+    /// under a PSHELL without MID3 (the Kirchhoff shear penalty, whose derivative is that of
+    /// the largest eigenvalue of D). `dK/dTHETA` from
+    /// five builds (the section's exact DFT) and the condensation's derivative against a
+    /// Richardson central difference of the built stiffness (steps 1e-3 and 2e-3 rad:
+    /// truncation ~1e-12; tolerance 1e-8 of the largest entry, the differences' round-off).
+    #[test]
+    fn material_derivative_through_the_condensation() {
+        let hb = || vec![("WDDRILL", Field::Str("HB".into()))];
+        for (pcomp, params) in [(true, vec![]), (true, hb()), (false, vec![])] {
+            let model = |theta_deg: f64| {
+                let p = warped();
+                let mut m = Model::new();
+                for (i, x) in p.iter().enumerate() {
+                    m.add_grid(i as u32 + 1, [x.x, x.y, x.z]).unwrap();
+                }
+                m.add_card(card!("MAT8", [2, 2.1e7, 1.4e6, 0.3, 7.0e5, 5.0e5, 4.0e5, 0.057]))
+                    .unwrap();
+                if !pcomp {
+                    // one orthotropic ply as the generator writes it: MAT2, PSHELL without MID3
+                    // (the Kirchhoff shear penalty, from the largest eigenvalue of D)
+                    m.add_card(card!("MAT2", [6, 2.1e7, 4.2e5, 0.0, 1.4e6, 0.0, 7.0e5, 0.057]))
+                        .unwrap();
+                    m.add_card(card!("PSHELL", [6, 6, 0.005, 6, 1.0])).unwrap();
+                }
+                if pcomp {
+                    m.add_card(card!(
+                        "PCOMP",
+                        [
+                            6,
+                            Field::Blank,
+                            Field::Blank,
+                            Field::Blank,
+                            Field::Blank,
+                            Field::Blank,
+                            Field::Blank,
+                            Field::Blank,
+                            2,
+                            0.005,
+                            0.0,
+                            Field::Blank,
+                            2,
+                            0.005,
+                            45.0,
+                            Field::Blank,
+                            2,
+                            0.005,
+                            -30.0,
+                            Field::Blank
+                        ]
+                    ))
+                    .unwrap();
+                }
+                for (name, v) in &params {
+                    m.add_card(card!("PARAM", [*name, v.clone()])).unwrap();
+                }
+                m.add_card(card!("CQUAD4", [7, 6, 1, 2, 3, 4, theta_deg, 0.01]))
+                    .unwrap();
+                m
+            };
+            let theta = 20.0;
+            let builds: Vec<_> = (0..5)
+                .map(|j| build(&model(theta + 36.0 * f64::from(j))).remove(0))
+                .collect();
+            let weights: Vec<f64> = (0..5)
+                .map(|j| {
+                    let t = 2.0 * std::f64::consts::PI * f64::from(j) / 5.0;
+                    0.4 * (2.0 * t.sin() + 4.0 * (2.0 * t).sin())
+                })
+                .collect();
+            let others: Vec<(f64, &dyn wingdiv_core::Element)> =
+                weights.iter().zip(&builds).map(|(w, e)| (*w, e.as_ref())).collect();
+            let mut dk = DMatrix::zeros(24, 24);
+            assert!(
+                builds[0].material_derivative(&others, &mut dk),
+                "a CQUAD4 has a material derivative"
+            );
+            let k_at = |rad: f64| stiffness(build(&model(theta + rad.to_degrees())).remove(0).as_ref());
+            let cd = |h: f64| (k_at(h) - k_at(-h)) / (2.0 * h);
+            let fd = (cd(1e-3) * 4.0 - cd(2e-3)) / 3.0;
+            let err = (&dk - &fd).amax() / fd.amax();
+            eprintln!("PCOMP {pcomp} {params:?}: |dK - FD| / |FD| = {err:.1e}");
+            assert!(err < 1e-8, "{err:e}");
+        }
+    }
 }

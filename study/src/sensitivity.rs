@@ -28,7 +28,12 @@
 //!                polynomial with matrix coefficients: five element builds at phi_j = phi +
 //!                j pi/5 give the coefficients exactly (a 5-point DFT) and
 //!                dK_e/dphi = sum_j W_j K_e(phi_j),  W_j = (2/5) (2 sin(2 pi j/5) + 4 sin(4 pi j/5))
-//!                (exact to round-off: no step, no truncation)
+//!                (exact to round-off: no step, no truncation; CQUAD2). A CQUAD4 condenses its
+//!                QM6 modes, so its stiffness is not linear in the material: the same weights
+//!                give the section's exact derivative dS (A, B, D, shear, drilling), and the
+//!                element differentiates its construction along it (`Element::
+//!                material_derivative`: dK = dK_qq - dK_qa X - X^T dK_aq + X^T dK_aa X,
+//!                X = K_aa^-1 K_aq, and the Kirchhoff shear penalty's v^T dD v)
 //!   dq/dp        q^2 sum_e slope_e (pi/180) a_e^T dK_e/dphi b_e / (y^T x)
 //! ```
 //! A root within 1e-6 (relative, in 1/q) of another is repeated or coalescing: no derivative
@@ -41,7 +46,9 @@ use wingdiv_aero::divergence::{AeroelasticSystem, Roots, root_separation};
 use wingdiv_aero::spline::SplineMatrix;
 use wingdiv_core::MassKind;
 use wingdiv_core::Structure;
-use wingdiv_core::assembly::{MatrixKind, element_form, element_matrix_in_frames, gather_element, scatter_element};
+use wingdiv_core::assembly::{
+    MatrixKind, element_form, element_matrix_in_frames, element_to_nodal_frames, gather_element, scatter_element,
+};
 use wingdiv_core::card::Field;
 use wingdiv_core::model::Model;
 
@@ -401,8 +408,8 @@ fn angle_elements(study: &Study, c: &CaseSpec, model: &Model) -> Result<Option<V
 type AngleMatrix = (Vec<wingdiv_core::NodeId>, DMatrix<f64>);
 
 /// `dK_e/dphi` of an angle element per degree of its material angle, exact (module
-/// documentation), with its nodes; `Ok(None)` where the element is not linear in its
-/// material. With `check_mass`, also checks that its mass does not move with the angle.
+/// documentation), with its nodes ([`wingdiv_core::Element::material_derivative`] on the
+/// five builds); `Ok(None)` where the element has none. With `check_mass`, also checks that its mass does not move with the angle.
 fn angle_matrix(
     model: &Model,
     structure: &Structure,
@@ -410,45 +417,51 @@ fn angle_matrix(
     check_mass: bool,
 ) -> Result<Option<AngleMatrix>, String> {
     let weights = trig_derivative_weights();
-    let mut dk: Option<DMatrix<f64>> = None;
-    let mut nodes = Vec::new();
-    let mut mass0: Option<DMatrix<f64>> = None;
-    for (j, w) in weights.iter().enumerate() {
-        let mut at = a.card.clone();
-        at.fields[a.field] = Field::Real(a.phi0 + 36.0 * j as f64);
-        let e = model
-            .build_card(&at, &structure.geometry)
-            .map_err(|e| format!("sensitivity: {e}"))?;
-        if !e.stiffness_linear_in_material() {
-            return Ok(None);
+    let builds: Vec<Box<dyn wingdiv_core::Element>> = (0..weights.len())
+        .map(|j| {
+            let mut at = a.card.clone();
+            at.fields[a.field] = Field::Real(a.phi0 + 36.0 * j as f64);
+            model
+                .build_card(&at, &structure.geometry)
+                .map_err(|e| format!("sensitivity: {e}"))
+        })
+        .collect::<Result<_, _>>()?;
+    let base = &builds[0];
+    if check_mass {
+        let m0 = element_matrix_in_frames(&structure.geometry, base.as_ref(), MatrixKind::Mass(MassKind::Lumped));
+        let m1 = element_matrix_in_frames(
+            &structure.geometry,
+            builds[1].as_ref(),
+            MatrixKind::Mass(MassKind::Lumped),
+        );
+        if let (Some(m0), Some(m1)) = (&m0, &m1)
+            && (m0 - m1).amax() > 1e-12 * m0.amax()
+        {
+            return Err(format!(
+                "sensitivity: the mass of {} {} changes with its material angle: an angle derivative of the mass is \
+                 not implemented",
+                a.card.name,
+                base.id()
+            ));
         }
-        nodes = e.nodes().to_vec();
-        if check_mass && j < 2 {
-            let m = element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Mass(MassKind::Lumped));
-            match (&mass0, m) {
-                (None, Some(m)) => mass0 = Some(m),
-                (Some(m0), Some(m)) if (m0 - &m).amax() > 1e-12 * m0.amax() => {
-                    return Err(format!(
-                        "sensitivity: the mass of {} {} changes with its material angle: an angle derivative of the \
-                         mass is not implemented",
-                        a.card.name,
-                        e.id()
-                    ));
-                }
-                _ => {}
-            }
-        }
-        let Some(k) = element_matrix_in_frames(&structure.geometry, e.as_ref(), MatrixKind::Stiffness) else {
-            continue;
-        };
-        // `w` is per radian of the element's angle; the parameter is in degrees.
-        let term = k * (w * (std::f64::consts::PI / 180.0));
-        dk = Some(match dk {
-            Some(d) => d + term,
-            None => term,
-        });
     }
-    Ok(dk.map(|d| (nodes, d)))
+    if !base.has_stiffness() {
+        return Ok(None);
+    }
+    // `w` is per radian of the element's angle; the parameter is in degrees.
+    let per_degree = std::f64::consts::PI / 180.0;
+    let others: Vec<(f64, &dyn wingdiv_core::Element)> = weights
+        .iter()
+        .zip(&builds)
+        .map(|(w, e)| (w * per_degree, e.as_ref()))
+        .collect();
+    let n = 6 * base.nodes().len();
+    let mut dk = DMatrix::zeros(n, n);
+    if !base.material_derivative(&others, &mut dk) {
+        return Ok(None);
+    }
+    element_to_nodal_frames(&structure.geometry, base.as_ref(), &mut dk);
+    Ok(Some((base.nodes().to_vec(), dk)))
 }
 
 /// How one parameter moves the structure.
@@ -612,14 +625,15 @@ pub(crate) fn all_derivatives(
     } else {
         None
     };
-    // the skin elements' stiffness must be linear in their material (CQUAD2), their mass
+    // the skin elements must have a material derivative (CQUAD2: linear in the material;
+    // CQUAD4: through its QM6 condensation and shear penalty), their mass
     // independent of the angle: checked on the first
     if let Some(first) = angles.as_ref().and_then(|a| a.first())
         && angle_matrix(model, structure, first, true)?.is_none()
     {
         d.note = Some(format!(
-            "sensitivities: {} skins are not linear in their material (e.g. CQUAD4's condensed QM6 modes): their \
-             angle derivative is not implemented; the angle sensitivities are left empty (CQUAD2 skins have them)",
+            "sensitivities: {} skins have no material derivative (a section with corner thicknesses or a Kirchhoff \
+             shear penalty, or a triangle): the angle sensitivities are left empty",
             first.card.name
         ));
         angles = None;

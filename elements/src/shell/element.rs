@@ -40,6 +40,9 @@ pub struct FlatShell {
     consistent_mass: DMatrix<f64>,
     /// Things the user should know about this element (not errors).
     warnings: Vec<String>,
+    /// The section of a quadrilateral (its material derivative differentiates through the
+    /// QM6 condensation); `None` for a triangle.
+    quad_section: Option<SectionStiffness>,
 }
 
 impl FlatShell {
@@ -66,6 +69,40 @@ impl Element for FlatShell {
     }
     fn stiffness(&self, k: &mut DMatrix<f64>) {
         *k += &self.stiffness;
+    }
+    /// A quadrilateral differentiates through its condensed QM6 modes
+    /// ([`quad::local_stiffness_derivative`]) with the section of derivatives
+    /// `sum_j w_j S_j` of the other builds (same geometry, other material angles).
+    fn material_derivative(&self, others: &[(f64, &dyn Element)], k: &mut DMatrix<f64>) -> bool {
+        let Some(s) = &self.quad_section else {
+            return false;
+        };
+        let mut parts = Vec::with_capacity(others.len());
+        for (w, e) in others {
+            let Some(o) = e.as_any().and_then(|a| a.downcast_ref::<FlatShell>()) else {
+                return false;
+            };
+            let Some(os) = &o.quad_section else {
+                return false;
+            };
+            if o.frame.xy != self.frame.xy {
+                return false;
+            }
+            parts.push((*w, os));
+        }
+        let Some(ds) = s.derivative_section(&parts) else {
+            return false;
+        };
+        match quad::local_stiffness_derivative(&self.frame.xy, s, &ds) {
+            Ok(kl) => {
+                transform::add_local_to_basic(&self.frame, &kl, k);
+                true
+            }
+            Err(_) => false,
+        }
+    }
+    fn as_any(&self) -> Option<&dyn std::any::Any> {
+        Some(self)
     }
     /// Translational mass only (no rotary inertia, as Nastran's CQUAD4/CTRIA3):
     /// [`MassKind::Lumped`] puts [`FlatShell::nodal_mass`] on each node's three translations;
@@ -195,6 +232,7 @@ pub fn build_flat_shell_with(
         nodal_mass,
         consistent_mass,
         warnings: corners.warnings,
+        quad_section: (lay.nodes == 4).then_some(s),
     })
 }
 

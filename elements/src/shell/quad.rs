@@ -112,6 +112,66 @@ fn mean_thickness_ratio(xy: &[Vector2<f64>], s: &SectionStiffness) -> Result<f64
 /// bending the enriched membrane rotation is exact and matches a bilinear `rz`). With
 /// [`QuadMembrane::Bilinear`] the incompatible modes are left out.
 pub fn membrane_bending_stiffness(xy: &[Vector2<f64>], s: &SectionStiffness) -> Result<Mat24, String> {
+    let (kqq, kqa, kaa, modes) = membrane_bending_blocks(xy, s)?;
+    if !modes {
+        return Ok(kqq);
+    }
+    match kaa.cholesky() {
+        Some(ch) => Ok(kqq - kqa * ch.solve(&kqa.transpose())),
+        None => Err("its membrane stiffness A is not positive definite".into()),
+    }
+}
+
+/// The derivative of [`membrane_bending_stiffness`] along a change `ds` of the section (a
+/// section of derivatives, [`SectionStiffness::derivative_section`]): the blocks are linear in the
+/// section, so with `X = K_aa^-1 K_aq`,
+/// `dK = dK_qq - dK_qa X - X^T dK_aq + X^T dK_aa X` exactly.
+pub fn membrane_bending_derivative(
+    xy: &[Vector2<f64>],
+    s: &SectionStiffness,
+    ds: &SectionStiffness,
+) -> Result<Mat24, String> {
+    let (_, kqa, kaa, modes) = membrane_bending_blocks(xy, s)?;
+    let (dqq, dqa, daa, _) = membrane_bending_blocks(xy, ds)?;
+    if !modes {
+        return Ok(dqq);
+    }
+    let ch = kaa
+        .cholesky()
+        .ok_or_else(|| "its membrane stiffness A is not positive definite".to_string())?;
+    let x = ch.solve(&kqa.transpose());
+    let cross = dqa * x;
+    Ok(dqq - cross - cross.transpose() + x.transpose() * daa * x)
+}
+
+/// The derivative of [`local_stiffness`] along a change `ds` of the section: the condensed
+/// membrane-bending part by [`membrane_bending_derivative`], the shear and the K6ROT springs
+/// (linear in the section) with `ds` itself.
+pub fn local_stiffness_derivative(
+    xy: &[Vector2<f64>],
+    s: &SectionStiffness,
+    ds: &SectionStiffness,
+) -> Result<Mat24, String> {
+    let mut k = membrane_bending_derivative(xy, s, ds)?;
+    if s.has_bending {
+        k += mitc4_shear_stiffness(xy, ds)?;
+        if let Drilling::K6rot(k6rot) = s.options.drilling {
+            let spring = k6rot * 1e-6 * s.membrane_shear_derivative(ds) * mean_thickness_ratio(xy, s)? * area(xy);
+            for i in 0..4 {
+                k[(6 * i + dof::RZ, 6 * i + dof::RZ)] += spring;
+            }
+        }
+    }
+    Ok(k)
+}
+
+/// The blocks `K_qq`, `K_qa`, `K_aa` of [`membrane_bending_stiffness`] before condensation,
+/// and whether the incompatible modes are in (each block linear in the section).
+#[allow(clippy::type_complexity)]
+fn membrane_bending_blocks(
+    xy: &[Vector2<f64>],
+    s: &SectionStiffness,
+) -> Result<(Mat24, SMatrix<f64, NDOF, 4>, SMatrix<f64, 4, 4>, bool), String> {
     let j0 = jacobian(xy, 0.0, 0.0);
     let (j0inv, det0) = (inverse(&j0)?, j0.determinant());
     let hughes_brezzi = matches!(s.options.drilling, Drilling::HughesBrezzi(_));
@@ -168,13 +228,7 @@ pub fn membrane_bending_stiffness(xy: &[Vector2<f64>], s: &SectionStiffness) -> 
             kaa += g.transpose() * cg;
         }
     }
-    if !modes {
-        return Ok(kqq);
-    }
-    match kaa.cholesky() {
-        Some(ch) => Ok(kqq - kqa * ch.solve(&kqa.transpose())),
-        None => Err("its membrane stiffness A is not positive definite".into()),
-    }
+    Ok((kqq, kqa, kaa, modes))
 }
 
 /// The in-plane shear row `gxy = N,y u + N,x v` averaged over the element (2x2 Gauss, weighted

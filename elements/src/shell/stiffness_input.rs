@@ -237,6 +237,72 @@ impl SectionStiffness {
         }
     }
 
+    /// The section of derivatives along a material change of this section, given as weights
+    /// `w_j` on sections of the same element that differ only in their material (the weights
+    /// of an exact DFT in a material angle): `sum_j w_j S_j` for every part linear in the
+    /// material, and for the Kirchhoff shear penalty (a PSHELL without MID3,
+    /// `KIRCHHOFF_SHEAR_FACTOR lambda_max(D) / area`) the eigenvalue's derivative
+    /// `v^T dD v`. `None` where there is none: corner thicknesses, different options or
+    /// geometry, or a repeated largest eigenvalue of D under the penalty.
+    pub fn derivative_section(&self, parts: &[(f64, &SectionStiffness)]) -> Option<SectionStiffness> {
+        if parts.iter().any(|(_, s)| {
+            s.corner_ratio.is_some()
+                || self.corner_ratio.is_some()
+                || s.kirchhoff_g.is_some() != self.kirchhoff_g.is_some()
+                || s.options != self.options
+                || s.has_bending != self.has_bending
+                || s.zoffs != self.zoffs
+        }) {
+            return None;
+        }
+        let mut out = self.clone();
+        out.abd.fill(0.0);
+        out.g.fill(0.0);
+        out.drill = 0.0;
+        out.section.a.fill(0.0);
+        out.section.b.fill(0.0);
+        out.section.d.fill(0.0);
+        out.section.g.fill(0.0);
+        for (w, s) in parts {
+            out.abd += s.abd * *w;
+            out.g += s.g * *w;
+            out.drill += s.drill * *w;
+            out.section.a += s.section.a * *w;
+            out.section.b += s.section.b * *w;
+            out.section.d += s.section.d * *w;
+            out.section.g += s.section.g * *w;
+        }
+        if let Some(k) = &self.kirchhoff_g {
+            // G = c lambda_max(D) I: dG = c (v^T dD v) I, v the eigenvector of lambda_max
+            let e = self.section.d.symmetric_eigen();
+            let (imax, lmax) = e
+                .eigenvalues
+                .iter()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |a, (i, l)| if *l > a.1 { (i, *l) } else { a });
+            if lmax <= 0.0 {
+                return None;
+            }
+            let gap = e
+                .eigenvalues
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| *i != imax)
+                .map(|(_, l)| lmax - l)
+                .fold(f64::INFINITY, f64::min);
+            if gap <= 1e-8 * lmax {
+                return None;
+            }
+            let v = e.eigenvectors.column(imax);
+            let dl = (v.transpose() * out.section.d * v)[(0, 0)];
+            // k = c lambda_max r^3 / area I, so dk = k dl / lambda_max
+            let dg = k * (dl / lmax);
+            out.g = dg;
+            out.kirchhoff_g = Some(dg);
+        }
+        Some(out)
+    }
+
     /// The thickness ratio (local over reference) where the element's shape functions take
     /// the values `n`.
     pub fn ratio_at(&self, n: &[f64]) -> f64 {
@@ -270,6 +336,13 @@ impl SectionStiffness {
     /// The Hughes-Brezzi modulus where the shape functions take the values `n`.
     pub fn drill_at(&self, n: &[f64]) -> f64 {
         self.drill * self.ratio_at(n)
+    }
+
+    /// The change of [`SectionStiffness::membrane_shear`] along the section of derivatives
+    /// `ds` ([`SectionStiffness::derivative_section`]): the same branch as this section's.
+    pub fn membrane_shear_derivative(&self, ds: &SectionStiffness) -> f64 {
+        let (a, da) = (self.section.a, ds.section.a);
+        if a[(2, 2)] > 0.0 { da[(2, 2)] } else { da.trace() / 3.0 }
     }
 
     /// The in-plane shear stiffness `A33` at the reference thickness.

@@ -9,8 +9,8 @@
 //! 45, -45) at 15 and 30 deg forward sweep, θ = 20: the fiber angle, ply 1 (follows θ) and
 //! ply 9 (the fixed 45 deg ply of case 2); and the six member sizes on aluminum and case-1
 //! wings with CQUAD2 and CQUAD4 skins (a size's derivative is 0 where the wing lacks the
-//! member: the ply thickness of the aluminum wing). Also: aluminum cases and CQUAD4 skins leave the
-//! columns empty (CQUAD4's condensed QM6 modes are not linear in the material: a note says so),
+//! member: the ply thickness of the aluminum wing); the angles of CQUAD4 skins (through their
+//! QM6 condensation). Also: aluminum cases leave the angle columns empty,
 //! the columns equal results.json, an unknown parameter is refused with its line, and the
 //! repeated-root check.
 
@@ -226,6 +226,36 @@ fn region_sensitivities_match_central_differences_and_sum_to_the_fiber_angle() {
     }
 }
 
+/// CQUAD4 skins (QM6 membrane condensed, MITC4 shear, K6ROT drilling): the angle derivative
+/// goes through the condensation (`dK = dK_qq - dK_qa X - X^T dK_aq + X^T dK_aa X` with the
+/// section's exact DFT derivative), against Richardson central differences of the whole
+/// analysis (case 1 and case 2, Λ = 30, θ = 20; tolerance 1e-6 as for CQUAD2).
+#[test]
+fn cquad4_angle_sensitivities_match_central_differences() {
+    let text = format!(
+        "{HEAD}[[cases]]\nlayup = [\"case1\", \"case2\"]\nskin_element = \"cquad4\"\nsweep_deg = 30\nfiber_deg = 20\n"
+    );
+    let s = Study::parse(&text, "q4.toml", std::path::Path::new(".")).unwrap_or_else(|e| panic!("{e}"));
+    let r = run(&s, &RunOptions::default(), &mut ()).results;
+    for (c, spec) in r.iter().zip(&s.cases) {
+        assert!(c.sensitivity_note.is_none(), "{}: {:?}", c.case, c.sensitivity_note);
+        let analytic = c.sensitivities["dq_psi_d_fiber_deg"].expect("a CQUAD4 angle derivative");
+        let q = |dx: f64| {
+            let mut d = spec.clone();
+            d.fiber_deg = Some(20.0 + dx);
+            wingdiv_study::run_case(&s, &d).q_psi.expect("diverges")
+        };
+        let (h1, h2) = (0.01, 0.02);
+        let reference = (4.0 * (q(h1) - q(-h1)) / (2.0 * h1) - (q(h2) - q(-h2)) / (2.0 * h2)) / 3.0;
+        let rel = (analytic - reference).abs() / reference.abs();
+        eprintln!(
+            "{} fiber_deg (CQUAD4): adjoint {analytic:.12e}, central differences {reference:.12e}, rel {rel:.1e}",
+            c.case
+        );
+        assert!(rel < 1e-6, "{}: {analytic} vs {reference} ({rel:.2e})", c.case);
+    }
+}
+
 #[test]
 fn sensitivities_are_empty_where_they_do_not_apply_and_named_in_the_table() {
     let r = results(
@@ -234,16 +264,19 @@ fn sensitivities_are_empty_where_they_do_not_apply_and_named_in_the_table() {
     assert_eq!(r.len(), 2);
     for c in &r {
         assert_eq!(c.sensitivities.len(), 3, "{}", c.case);
-        assert!(
-            c.sensitivities.values().all(Option::is_none),
-            "{}: {:?}",
-            c.case,
-            c.sensitivities
-        );
     }
+    assert!(
+        r[0].sensitivities.values().all(Option::is_none),
+        "aluminum: {:?}",
+        r[0].sensitivities
+    );
     assert!(r[0].sensitivity_note.is_none());
-    let note = r[1].sensitivity_note.as_deref().expect("a note on CQUAD4");
-    assert!(note.contains("CQUAD4") && note.contains("not linear"), "{note}");
+    assert!(
+        r[1].sensitivities.values().all(Option::is_some),
+        "CQUAD4: {:?} ({:?})",
+        r[1].sensitivities,
+        r[1].sensitivity_note
+    );
     // The columns, by name, after the divergence columns.
     let refs: Vec<&CaseResult> = r.iter().collect();
     let csv = wingdiv_viz::tables::csv_string(&refs);

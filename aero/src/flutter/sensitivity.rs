@@ -187,28 +187,17 @@ mod tests {
     //! table: the crossing's derivatives against a closed form and against central
     //! differences of the whole PK analysis.
     use super::*;
+    use crate::flutter::tests::{A, B, RHO, SIGMA, W_TH};
     use crate::flutter::{GafTable, Interpolation, PkOptions, pk, pk_crossings, strip};
     use std::f64::consts::PI;
 
-    const A: f64 = -0.2;
-    const X_TH: f64 = 0.1;
-    const MU: f64 = 20.0;
-    const R2: f64 = 6.0 / 25.0;
-    const SIGMA: f64 = 0.4;
-    const B: f64 = 1.0;
-    const RHO: f64 = 1.0;
-    const W_TH: f64 = 100.0;
-
+    /// The typical section with modal damping (2 % in plunge, 1 % in pitch), so that `dB`
+    /// and the damping's part of the closed form are exercised.
     fn system() -> ModalSystem {
-        let m = MU * RHO * PI * B * B;
-        let s = m * X_TH * B;
-        let ip = R2 * m * B * B;
-        ModalSystem {
-            mass: DMatrix::from_row_slice(2, 2, &[m, -s, -s, ip]),
-            damping: DMatrix::from_row_slice(2, 2, &[0.02 * m * SIGMA * W_TH, 0.0, 0.0, 0.01 * ip * W_TH]),
-            stiffness: DMatrix::from_row_slice(2, 2, &[m * (SIGMA * W_TH).powi(2), 0.0, 0.0, ip * W_TH * W_TH]),
-            stiffness_damping: Vec::new(),
-        }
+        let mut sys = crate::flutter::tests::system();
+        let (m, ip) = (sys.mass[(0, 0)], sys.mass[(1, 1)]);
+        sys.damping = DMatrix::from_row_slice(2, 2, &[0.02 * m * SIGMA * W_TH, 0.0, 0.0, 0.01 * ip * W_TH]);
+        sys
     }
 
     fn table(scale: f64, interpolation: Interpolation) -> GafTable {

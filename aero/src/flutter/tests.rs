@@ -10,14 +10,14 @@
 use super::*;
 use std::f64::consts::PI;
 
-const A: f64 = -0.2;
-const X_TH: f64 = 0.1;
-const MU: f64 = 20.0;
-const R2: f64 = 6.0 / 25.0;
-const SIGMA: f64 = 0.4;
-const B: f64 = 1.0;
-const RHO: f64 = 1.0;
-const W_TH: f64 = 100.0;
+pub(super) const A: f64 = -0.2;
+pub(super) const X_TH: f64 = 0.1;
+pub(super) const MU: f64 = 20.0;
+pub(super) const R2: f64 = 6.0 / 25.0;
+pub(super) const SIGMA: f64 = 0.4;
+pub(super) const B: f64 = 1.0;
+pub(super) const RHO: f64 = 1.0;
+pub(super) const W_TH: f64 = 100.0;
 
 /// Theodorsen's lift (up) and moment (nose up, about the elastic axis) per unit span per unit
 /// dynamic pressure, of `w` (up) and `theta` (nose up): the Python script's `section_q`.
@@ -32,7 +32,7 @@ impl Aerodynamics for Section {
     }
 }
 
-fn system() -> ModalSystem {
+pub(super) fn system() -> ModalSystem {
     let m = MU * RHO * PI * B * B;
     let s = m * X_TH * B;
     let ip = R2 * m * B * B;

@@ -57,6 +57,20 @@ impl MassKind {
     }
 }
 
+/// The weights of the exact derivative at `phi_0` of a trigonometric polynomial with
+/// harmonics 0, 2 and 4 (period pi) from its values at `phi_0 + j pi/5`, j = 0..5 (per
+/// radian): `W_j = (2/5) (2 sin(2 pi j/5) + 4 sin(4 pi j/5))`. A lamina's rotated stiffness is
+/// such a polynomial in its angle, so the builds of an element at those angles, weighted so,
+/// are the `others` of [`Element::material_derivative`] for a derivative in its material angle.
+pub fn angle_derivative_weights() -> [f64; 5] {
+    let mut w = [0.0; 5];
+    for (j, wj) in w.iter_mut().enumerate() {
+        let t = 2.0 * std::f64::consts::PI * j as f64 / 5.0;
+        *wj = 0.4 * (2.0 * t.sin() + 4.0 * (2.0 * t).sin());
+    }
+    w
+}
+
 /// A built element: its nodes and its matrices.
 ///
 /// Matrices are `6n x 6n` for the `n` nodes of [`Element::nodes`], node-major with the DOFs in

@@ -454,12 +454,7 @@ mod tests {
             let builds: Vec<_> = (0..5)
                 .map(|j| build(&model(theta + 36.0 * f64::from(j))).remove(0))
                 .collect();
-            let weights: Vec<f64> = (0..5)
-                .map(|j| {
-                    let t = 2.0 * std::f64::consts::PI * f64::from(j) / 5.0;
-                    0.4 * (2.0 * t.sin() + 4.0 * (2.0 * t).sin())
-                })
-                .collect();
+            let weights = wingdiv_core::element::angle_derivative_weights();
             let others: Vec<(f64, &dyn wingdiv_core::Element)> =
                 weights.iter().zip(&builds).map(|(w, e)| (*w, e.as_ref())).collect();
             let mut dk = DMatrix::zeros(24, 24);

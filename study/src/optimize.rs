@@ -635,20 +635,18 @@ fn design(c: &CaseSpec, vars: &[Param], x: &[f64]) -> Result<CaseSpec, String> {
     Ok(d)
 }
 
-/// The wing's mass at case `c` (model mass units): every element's lumped mass (the
-/// translational diagonal, node by node), WTMASS applied.
+/// The wing's mass at case `c` (model mass units, WTMASS applied): the mass moving with a
+/// rigid translation, from the grid point weight generator on the built model's lumped mass
+/// ([`wingdiv_core::structure::rigid_body_mass`]; no constraints or factor needed).
 fn wing_mass(study: &Study, c: &CaseSpec) -> Result<f64, String> {
     let (built, _, _) = crate::case_model(study, c)?;
     let wtmass = built.model.param_real("WTMASS", 1.0);
-    let mut total = 0.0;
-    for e in built.built_elements.iter() {
-        let n = 6 * e.nodes().len();
-        let mut m = nalgebra::DMatrix::zeros(n, n);
-        if e.mass(wingdiv_core::MassKind::Lumped, &mut m) {
-            total += (0..e.nodes().len()).map(|a| m[(6 * a, 6 * a)]).sum::<f64>();
-        }
-    }
-    Ok(total * wtmass)
+    let m = wingdiv_core::structure::rigid_body_mass(
+        &built.built_elements,
+        &built.geometry,
+        wingdiv_core::MassKind::Lumped,
+    );
+    Ok(m[(0, 0)] * wtmass)
 }
 
 /// The wing's mass at design `x` and its gradient: 0 in an angle, in a member size exact from

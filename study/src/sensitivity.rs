@@ -300,16 +300,9 @@ pub(crate) fn cubic_derivative_weights() -> ([f64; 4], [f64; 4]) {
     (NODES, dl)
 }
 
-/// The weights of the exact derivative at phi_0 of a trigonometric polynomial with harmonics
-/// 0, 2 and 4 (period pi) from its values at phi_0 + j pi/5, j = 0..5 (per radian).
-pub fn trig_derivative_weights() -> [f64; 5] {
-    let mut w = [0.0; 5];
-    for (j, wj) in w.iter_mut().enumerate() {
-        let t = 2.0 * std::f64::consts::PI * j as f64 / 5.0;
-        *wj = 0.4 * (2.0 * t.sin() + 4.0 * (2.0 * t).sin());
-    }
-    w
-}
+/// The weights of the exact derivative in a material angle from five builds
+/// ([`wingdiv_core::element::angle_derivative_weights`]).
+pub use wingdiv_core::element::angle_derivative_weights as trig_derivative_weights;
 
 /// The change of one element's matrices per unit parameter, in its nodes' frames (the
 /// order of [`element_matrix_in_frames`]).

@@ -2,7 +2,8 @@
 
 use super::Structure;
 use crate::assembly::{MatrixKind, SparseSym};
-use crate::element::MassKind;
+use crate::element::{Element, MassKind};
+use crate::model::Geometry;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 impl Structure {
@@ -21,47 +22,7 @@ impl Structure {
     /// element's mass matrix (constrained DOFs included, WTMASS applied): the 6x6 matrix
     /// `R^T M R` with `R` the rigid-body motions (Nastran's grid point weight generator).
     pub fn rigid_body_mass(&self, kind: MassKind) -> nalgebra::Matrix6<f64> {
-        let mut out = nalgebra::Matrix6::zeros();
-        let mut buf = DMatrix::zeros(0, 0);
-        for e in self.elements.iter() {
-            let n = 6 * e.nodes().len();
-            buf.resize_mut(n, n, 0.0);
-            buf.fill(0.0);
-            if !e.mass(kind, &mut buf) {
-                continue;
-            }
-            let mut r = DMatrix::zeros(n, 6);
-            for (a, node) in e.nodes().iter().enumerate() {
-                let p = self.geometry.position(*node).unwrap_or_else(Vector3::zeros);
-                // Rigid motion in basic: translation t and rotation w give u = t + w x p.
-                let mut rb = nalgebra::Matrix6::<f64>::identity();
-                rb[(0, 4)] = p.z;
-                rb[(0, 5)] = -p.y;
-                rb[(1, 3)] = -p.z;
-                rb[(1, 5)] = p.x;
-                rb[(2, 3)] = p.y;
-                rb[(2, 4)] = -p.x;
-                if e.frame() == crate::element::MatrixFrame::NodalGlobal {
-                    // Element DOFs are in the node's CD frame: u_cd = R^T u_basic.
-                    let cd = self
-                        .geometry
-                        .displacement_frame(*node)
-                        .map_or(Matrix3::identity(), |f| f.basic_from_local);
-                    let mut t = nalgebra::Matrix6::<f64>::zeros();
-                    t.fixed_view_mut::<3, 3>(0, 0).copy_from(&cd.transpose());
-                    t.fixed_view_mut::<3, 3>(3, 3).copy_from(&cd.transpose());
-                    rb = t * rb;
-                }
-                r.view_mut((6 * a, 0), (6, 6)).copy_from(&rb);
-            }
-            let m6 = r.transpose() * &buf * &r;
-            for i in 0..6 {
-                for j in 0..6 {
-                    out[(i, j)] += m6[(i, j)];
-                }
-            }
-        }
-        out * self.wtmass
+        rigid_body_mass(&self.elements, &self.geometry, kind) * self.wtmass
     }
 
     /// Mass in each basic direction and the centre of gravity seen by each (basic), from
@@ -82,4 +43,51 @@ impl Structure {
         };
         (mass, [cg(0), cg(1), cg(2)])
     }
+}
+
+/// The rigid-body mass properties of `elements` about the basic origin (before WTMASS): the
+/// 6x6 matrix `R^T M R` with `R` the rigid-body motions, Nastran's grid point weight
+/// generator ([`Structure::rigid_body_mass`] applies WTMASS). Needs no constraints or factor:
+/// a built model's elements and geometry are enough.
+pub fn rigid_body_mass(elements: &[Box<dyn Element>], geometry: &Geometry, kind: MassKind) -> nalgebra::Matrix6<f64> {
+    let mut out = nalgebra::Matrix6::zeros();
+    let mut buf = DMatrix::zeros(0, 0);
+    for e in elements.iter() {
+        let n = 6 * e.nodes().len();
+        buf.resize_mut(n, n, 0.0);
+        buf.fill(0.0);
+        if !e.mass(kind, &mut buf) {
+            continue;
+        }
+        let mut r = DMatrix::zeros(n, 6);
+        for (a, node) in e.nodes().iter().enumerate() {
+            let p = geometry.position(*node).unwrap_or_else(Vector3::zeros);
+            // Rigid motion in basic: translation t and rotation w give u = t + w x p.
+            let mut rb = nalgebra::Matrix6::<f64>::identity();
+            rb[(0, 4)] = p.z;
+            rb[(0, 5)] = -p.y;
+            rb[(1, 3)] = -p.z;
+            rb[(1, 5)] = p.x;
+            rb[(2, 3)] = p.y;
+            rb[(2, 4)] = -p.x;
+            if e.frame() == crate::element::MatrixFrame::NodalGlobal {
+                // Element DOFs are in the node's CD frame: u_cd = R^T u_basic.
+                let cd = geometry
+                    .displacement_frame(*node)
+                    .map_or(Matrix3::identity(), |f| f.basic_from_local);
+                let mut t = nalgebra::Matrix6::<f64>::zeros();
+                t.fixed_view_mut::<3, 3>(0, 0).copy_from(&cd.transpose());
+                t.fixed_view_mut::<3, 3>(3, 3).copy_from(&cd.transpose());
+                rb = t * rb;
+            }
+            r.view_mut((6 * a, 0), (6, 6)).copy_from(&rb);
+        }
+        let m6 = r.transpose() * &buf * &r;
+        for i in 0..6 {
+            for j in 0..6 {
+                out[(i, j)] += m6[(i, j)];
+            }
+        }
+    }
+    out
 }

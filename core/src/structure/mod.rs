@@ -11,6 +11,7 @@ mod autospc;
 mod displacements;
 mod loads;
 mod mass;
+pub use mass::rigid_body_mass;
 mod options;
 
 pub use displacements::Displacements;
